@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.25)
+project(dep VERSION 0.1.0 DESCRIPTION "Dynamic Exploration Planner: UAV exploration of dynamic environments" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BUILD_SHARED_LIBS "Build DEP's component libraries as shared libraries" ON)
+option(DEP_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(DEP_BUILD_BENCHMARKS "Build the Google Benchmark targets in bench/" ON)
+option(DEP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DEP_WERROR "Treat compiler warnings as errors" OFF)
+
+include(GNUInstallDirs)
+include(cmake/DepTargets.cmake)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(embree 3 REQUIRED)
+find_package(assimp REQUIRED)
+find_package(pugixml REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(octomap REQUIRED)
+find_package(PNG REQUIRED)
+find_package(Threads REQUIRED)
+
+set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+# Where tests and the CLI look for the shared Gazebo worlds when DEP_WORLDS_DIR is unset.
+set(DEP_DEFAULT_WORLDS_DIR "${CMAKE_SOURCE_DIR}/../shared/worlds" CACHE PATH "Default Gazebo worlds folder")
+
+add_subdirectory(src/core)
+add_subdirectory(src/geometry)
+add_subdirectory(src/map)
+add_subdirectory(src/sim)
+add_subdirectory(src/io)
+add_subdirectory(src/session)
+add_subdirectory(apps/dep)
+
+if(DEP_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(DEP_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/depConfig.cmake.in ${CMAKE_BINARY_DIR}/depConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dep)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/depConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(EXPORT depTargets NAMESPACE dep:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dep)
+install(FILES ${CMAKE_BINARY_DIR}/depConfig.cmake ${CMAKE_BINARY_DIR}/depConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dep)
+install(DIRECTORY include/dep DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dep/scenarios)

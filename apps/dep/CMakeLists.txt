@@ -1,0 +1,1 @@
+# The `dep` command line.

@@ -1,0 +1,1 @@
+# Google Benchmark micro-benchmarks, one executable per component.

@@ -1,0 +1,2 @@
+dep_add_component(geometry SOURCES camera_model.cc)
+target_link_libraries(dep_geometry PUBLIC dep_core)

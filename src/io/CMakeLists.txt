@@ -1,0 +1,1 @@
+# dep_io: sources are added here as the component is implemented.

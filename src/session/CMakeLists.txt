@@ -1,0 +1,1 @@
+# dep_session: sources are added here as the component is implemented.

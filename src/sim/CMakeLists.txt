@@ -1,0 +1,1 @@
+# dep_sim: sources are added here as the component is implemented.

@@ -1,0 +1,6 @@
+include(GoogleTest)
+foreach(component core geometry map sim io session apps install)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
+    add_subdirectory(${component})
+  endif()
+endforeach()
