@@ -1,1 +1,4 @@
-# Google Benchmark micro-benchmarks, one executable per component.
+# Google Benchmark micro-benchmarks; each owner keeps its targets in its own file.
+foreach(part map sim session)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake)
+endforeach()

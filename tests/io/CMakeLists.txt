@@ -1,0 +1,1 @@
+# test_io: scenario files and built-in scenarios.

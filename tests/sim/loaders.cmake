@@ -1,0 +1,1 @@
+# test_sim_loaders: world, mesh and primitive loading.

@@ -1,0 +1,1 @@
+# test_sim_runtime: ray casting, camera, vehicle, walkers, ground truth, simulator.
