@@ -37,9 +37,12 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 # Where tests and the CLI look for the shared Gazebo worlds when DEP_WORLDS_DIR is unset.
 set(DEP_DEFAULT_WORLDS_DIR "${CMAKE_SOURCE_DIR}/../shared/worlds" CACHE PATH "Default Gazebo worlds folder")
 
+configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/include/dep/core/version.h @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/include/dep/core/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dep/core)
 add_subdirectory(src/core)
 add_subdirectory(src/geometry)
 add_subdirectory(src/map)
+add_subdirectory(src/planning)
 add_subdirectory(src/sim)
 add_subdirectory(src/io)
 add_subdirectory(src/session)

@@ -1,1 +1,196 @@
-// Implementation pending.
+#include "dep/session/outputs.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+#include <system_error>
+
+#include "dep/core/config_error.h"
+#include "dep/core/files.h"
+#include "dep/core/version.h"
+#include "dep/map/octomap_export.h"
+
+namespace dep {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// Rounds to 6 significant digits so metrics text does not depend on the last bits of a double.
+double round6(double v) {
+  if (!std::isfinite(v) || v == 0.0) return v;
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.6g", v);
+  return std::strtod(buf, nullptr);
+}
+
+Json number(double v) {
+  if (!std::isfinite(v)) return nullptr;
+  return round6(v);
+}
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), f, v);
+  return buf;
+}
+
+}  // namespace
+
+std::optional<double> RunRecord::timeToCoverage(double level) const {
+  for (const CoverageSample& s : coverage) {
+    if (s.coverage >= level) return s.time_s;
+  }
+  return std::nullopt;
+}
+
+double RunRecord::meanSpeed_mps() const {
+  return duration_s > 0.0 ? path_length_m / duration_s : 0.0;
+}
+
+std::string metricsJson(const RunRecord& r, const std::string& params_json) {
+  Json j;
+  j["scenario"] = r.scenario;
+  j["mode"] = r.mode;
+  j["planner"] = r.planner.empty() ? Json(nullptr) : Json(r.planner);
+  j["seed"] = r.seed;
+  j["version"] = kVersion;
+  j["status"] = r.status;
+  j["duration_s"] = number(r.duration_s);
+  Json ttc = Json::object();
+  for (double level : kCoverageLevels) {
+    const auto t = r.timeToCoverage(level);
+    ttc[fmt("%.2f", level)] = t ? number(*t) : Json(nullptr);
+  }
+  j["time_to_coverage_s"] = ttc;
+  j["coverage_final"] = number(r.finalCoverage());
+  j["explored_volume_m3"] = number(r.finalExploredVolume_m3());
+  j["observable_voxels"] = r.observable_voxels;
+  j["path_length_m"] = number(r.path_length_m);
+  j["mean_speed_mps"] = number(r.meanSpeed_mps());
+  j["frames"] = r.frames;
+  j["collisions"] = {{"static", r.safety.static_collisions},
+                     {"dynamic", r.safety.dynamic_collisions}};
+  Json events = Json::array();
+  for (const auto& e : r.safety.collision_events) {
+    Json ev;
+    ev["time_s"] = number(e.time_s);
+    ev["kind"] = e.dynamic ? "dynamic" : "static";
+    ev["position_m"] = {number(e.robot_position_m.x()), number(e.robot_position_m.y()),
+                        number(e.robot_position_m.z())};
+    if (e.dynamic) ev["walker"] = e.walker;
+    events.push_back(ev);
+  }
+  j["collision_events"] = events;
+  j["min_clearance_m"] = number(r.safety.min_static_clearance_m);
+  j["min_walker_clearance_m"] = number(r.safety.min_walker_clearance_m);
+  for (const auto& [name, value] : r.extra) j[name] = number(value);
+  Json params = Json::parse(params_json.empty() ? "{}" : params_json);
+  j["params"] = params;
+  return j.dump(2) + "\n";
+}
+
+std::string coverageCsv(const RunRecord& r) {
+  std::string out = "time_s,coverage,explored_volume_m3\n";
+  char buf[128];
+  for (const CoverageSample& s : r.coverage) {
+    std::snprintf(buf, sizeof(buf), "%.3f,%.6f,%.4f\n", s.time_s, s.coverage, s.explored_volume_m3);
+    out += buf;
+  }
+  return out;
+}
+
+std::string trajectoryCsv(const RunRecord& r) {
+  std::string out = "time_s,x_m,y_m,z_m,yaw_rad,vx_mps,vy_mps,vz_mps\n";
+  char buf[256];
+  for (const TrajectorySample& s : r.trajectory) {
+    std::snprintf(buf, sizeof(buf), "%.3f,%.4f,%.4f,%.4f,%.5f,%.4f,%.4f,%.4f\n", s.time_s,
+                  s.pose.position_m.x(), s.pose.position_m.y(), s.pose.position_m.z(),
+                  s.pose.yaw_rad, s.velocity_mps.x(), s.velocity_mps.y(), s.velocity_mps.z());
+    out += buf;
+  }
+  return out;
+}
+
+void writeRunOutputs(const RunRecord& record, const OccupancyMap& map,
+                     const std::string& params_json, const std::filesystem::path& dir) {
+  // Everything is rendered in memory first, so a formatting error cannot leave partial files.
+  const std::string metrics = metricsJson(record, params_json);
+  const std::string coverage = coverageCsv(record);
+  const std::string trajectory = trajectoryCsv(record);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw ConfigError(dir.string(), "cannot create the output folder: " + ec.message());
+  writeOctomapBinary(map, dir / "map.bt");
+  writeFileAtomic(dir / "coverage.csv", coverage);
+  writeFileAtomic(dir / "trajectory.csv", trajectory);
+  // metrics.json last: its presence marks a finished run.
+  writeFileAtomic(dir / "metrics.json", metrics);
+}
+
+std::vector<Pose> readWaypointsCsv(const std::filesystem::path& file) {
+  std::istringstream in(readFile(file));
+  std::vector<Pose> out;
+  std::vector<bool> has_yaw;
+  std::string line;
+  int line_no = 0;
+  bool header_allowed = true;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::string where = file.string() + ":" + std::to_string(line_no);
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line.erase(hash);
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    std::vector<std::string> fields;
+    std::stringstream ls(line);
+    std::string f;
+    while (std::getline(ls, f, ',')) fields.push_back(f);
+    std::vector<double> values;
+    bool numeric = true;
+    for (const std::string& s : fields) {
+      char* end = nullptr;
+      const double v = std::strtod(s.c_str(), &end);
+      while (end != nullptr && (*end == ' ' || *end == '\t' || *end == '\r')) ++end;
+      if (end == s.c_str() || end == nullptr || *end != '\0') {
+        numeric = false;
+        break;
+      }
+      values.push_back(v);
+    }
+    if (!numeric) {
+      if (header_allowed) {
+        header_allowed = false;
+        continue;
+      }
+      throw ConfigError(where, "expected numbers x,y,z[,yaw_deg], got \"" + line + "\"");
+    }
+    header_allowed = false;
+    if (values.size() != 3 && values.size() != 4) {
+      throw ConfigError(where, "expected 3 or 4 comma-separated numbers (x,y,z[,yaw_deg]), got " +
+                                   std::to_string(values.size()));
+    }
+    for (double v : values) requireFinite(v, where);
+    Pose p;
+    p.position_m = Vec3(values[0], values[1], values[2]);
+    p.yaw_rad = values.size() == 4 ? values[3] * std::numbers::pi / 180.0 : 0.0;
+    out.push_back(p);
+    has_yaw.push_back(values.size() == 4);
+  }
+  if (out.empty())
+    throw ConfigError(file.string(), "no waypoints (expected lines x,y,z[,yaw_deg])");
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (has_yaw[i]) continue;
+    // Face the direction of travel: towards the next waypoint, or along the last leg.
+    Vec3 d = Vec3::Zero();
+    if (i + 1 < out.size()) d = out[i + 1].position_m - out[i].position_m;
+    if (d.head<2>().norm() < 1e-9 && i > 0) d = out[i].position_m - out[i - 1].position_m;
+    out[i].yaw_rad =
+        d.head<2>().norm() > 1e-9 ? std::atan2(d.y(), d.x()) : (i > 0 ? out[i - 1].yaw_rad : 0.0);
+  }
+  return out;
+}
+
+}  // namespace dep

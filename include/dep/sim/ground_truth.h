@@ -36,22 +36,41 @@ struct ObservableSet {
   std::int64_t occupied_count = 0;   ///< members that are occupied
 };
 
-/// Computes and holds the ground truth for one scenario.
+/// Computes and holds the ground truth for one scenario. Holds a reference to `scene`, which must
+/// outlive it. Const queries are thread-safe under the same rule as RayScene's.
+///
+/// Conventions: voxel cubes are closed ([i*res, (i+1)*res] on each axis) for occupancy, so a
+/// triangle lying exactly on a voxel face occupies the voxels on both sides; triangles are the
+/// float-precision vertices of the static mesh. The robot body is RobotParams::size_m, axis-aligned
+/// (yaw is ignored: the default 0.4 x 0.4 footprint is square), centred on the position.
 class GroundTruth {
  public:
-  /// `bounds` are the exploration bounds; grids cover them at `resolution_m`.
+  /// `bounds` are the exploration bounds; grids cover them at `resolution_m` (TruthGrid::range =
+  /// VoxelBlockRange::covering(bounds)). Rasterises every static triangle over the voxels its
+  /// bounding box touches (exact test). Throws ConfigError for empty bounds or a resolution <= 0.
   GroundTruth(const RayScene& scene, const RobotParams& robot, const Aabb& bounds,
               double resolution_m);
 
+  /// Static occupancy over the bounds.
   [[nodiscard]] const TruthGrid& grid() const { return grid_; }
   /// O for a start position; throws ConfigError if the robot box does not fit at the start.
+  ///
+  /// Details: a voxel is traversable if its centre lies in the bounds (closed) and the robot box
+  /// centred there touches no static triangle (exact). The flood fill starts from the start's
+  /// voxel, or, if that one is not traversable, from the neighbouring (26) traversable voxels the
+  /// robot can reach in a straight line (the bounding box of the two robot boxes is free). Steps
+  /// are 6-connected; when the robot is smaller than a voxel on some axis, a step also requires
+  /// the swept box to be free. Every free voxel of the grid that the robot box covers with
+  /// positive volume at a reached centre is in O, and so is every occupied voxel 26-adjacent to
+  /// one of those. O(voxels + triangles * voxels per triangle).
   [[nodiscard]] ObservableSet observableSet(const Vec3& start_m) const;
 
-  /// True if the robot box centred at p intersects a static triangle.
+  /// True if the robot box centred at p intersects a static triangle (closed sets, exact).
   [[nodiscard]] bool collidesStatic(const Vec3& p) const;
-  /// True if the robot box centred at p intersects any walker box.
+  /// True if the robot box centred at p intersects any walker box (closed sets).
   [[nodiscard]] bool collidesWalker(const Vec3& p, const std::vector<Walker>& walkers) const;
-  /// Distance from the robot box at p to the nearest static surface, up to max_m.
+  /// Distance from the robot box at p to the nearest static surface, up to max_m (exact
+  /// box-triangle distance, RayScene::distanceToStatic(Aabb, ...); 0 in contact).
   [[nodiscard]] double staticClearance(const Vec3& p, double max_m) const;
   /// Distance from the robot box at p to the nearest walker box (+inf without walkers).
   [[nodiscard]] double walkerClearance(const Vec3& p, const std::vector<Walker>& walkers) const;
@@ -59,6 +78,10 @@ class GroundTruth {
   [[nodiscard]] Aabb robotBox(const Vec3& p) const {
     return Aabb::fromCenterSize(p, robot_.size_m);
   }
+  /// The exploration bounds.
+  [[nodiscard]] const Aabb& bounds() const { return bounds_; }
+  /// The robot whose body is tested.
+  [[nodiscard]] const RobotParams& robot() const { return robot_; }
 
  private:
   const RayScene& scene_;

@@ -1,0 +1,65 @@
+#pragma once
+/// @file Shortest paths on a Roadmap: Dijkstra from one start to every node (one search serves all
+/// goal candidates) and A* to a single goal, both with an optional edge filter.
+
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "dep/planning/roadmap.h"
+
+namespace dep {
+
+/// Decides whether the search may use the edge from `from` to `to` (of length `length_m`); an
+/// empty filter allows every edge. Called at most once per edge direction per search, lazily (only
+/// for edges the search reaches), so it may be expensive (e.g. a collision re-check).
+using EdgeFilter = std::function<bool(NodeId from, NodeId to, double length_m)>;
+
+/// The result of a single-source search: shortest distances and the tree of shortest paths.
+class ShortestPathTree {
+ public:
+  /// An empty tree (no start, nothing reachable).
+  ShortestPathTree() = default;
+
+  /// The node the search started from.
+  [[nodiscard]] NodeId start() const { return start_; }
+  /// Number of nodes the tree covers (the roadmap's node count at search time).
+  [[nodiscard]] std::size_t size() const { return distance_m_.size(); }
+  /// True if `id` is reachable from the start (false for an id outside the tree).
+  [[nodiscard]] bool reachable(NodeId id) const;
+  /// Shortest path length from the start [m]; +infinity if unreachable or unknown.
+  [[nodiscard]] double distance_m(NodeId id) const;
+  /// The predecessor of `id` on its shortest path; nothing for the start and unreachable nodes.
+  [[nodiscard]] std::optional<NodeId> parent(NodeId id) const;
+  /// The nodes from the start to `goal` (both included); empty if `goal` is unreachable.
+  [[nodiscard]] std::vector<NodeId> pathTo(NodeId goal) const;
+  /// All distances, indexed by node id (+infinity where unreachable).
+  [[nodiscard]] const std::vector<double>& distances_m() const { return distance_m_; }
+
+ private:
+  friend ShortestPathTree dijkstra(const Roadmap&, NodeId, const EdgeFilter&);
+  NodeId start_ = 0;
+  std::vector<double> distance_m_;
+  std::vector<NodeId> parent_;  // the node itself for the start and unreachable nodes
+};
+
+/// Dijkstra's algorithm from `start` over the edges `filter` allows. Ties are settled in node id
+/// order, so the result is deterministic. Throws std::out_of_range for an unknown start.
+/// O((V + E) log V).
+[[nodiscard]] ShortestPathTree dijkstra(const Roadmap& roadmap, NodeId start,
+                                        const EdgeFilter& filter = {});
+
+/// A path through the roadmap.
+struct GraphPath {
+  std::vector<NodeId> nodes;  ///< from the start to the goal, both included
+  double length_m = 0.0;      ///< sum of the edge lengths [m]
+};
+
+/// A* from `start` to `goal` over the edges `filter` allows, with the Euclidean distance to the
+/// goal as heuristic (consistent, since edge lengths are Euclidean, so the path is shortest).
+/// Nothing if the goal is unreachable. Throws std::out_of_range for unknown ids.
+[[nodiscard]] std::optional<GraphPath> astar(const Roadmap& roadmap, NodeId start, NodeId goal,
+                                             const EdgeFilter& filter = {});
+
+}  // namespace dep

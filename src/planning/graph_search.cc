@@ -1,0 +1,130 @@
+#include "dep/planning/graph_search.h"
+
+#include <algorithm>
+#include <limits>
+#include <queue>
+#include <stdexcept>
+#include <string>
+
+namespace dep {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct QueueEntry {
+  double key;
+  NodeId id;
+  // std::priority_queue is a max-heap: "greater" puts the smallest (key, id) on top.
+  bool operator>(const QueueEntry& o) const { return key > o.key || (key == o.key && id > o.id); }
+};
+
+using MinQueue = std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<>>;
+
+void checkNode(const Roadmap& roadmap, NodeId id) {
+  if (!roadmap.contains(id)) throw std::out_of_range("graph search: no node " + std::to_string(id));
+}
+
+}  // namespace
+
+bool ShortestPathTree::reachable(NodeId id) const {
+  return id >= 0 && static_cast<std::size_t>(id) < distance_m_.size() &&
+         distance_m_[static_cast<std::size_t>(id)] < kInf;
+}
+
+double ShortestPathTree::distance_m(NodeId id) const {
+  return reachable(id) ? distance_m_[static_cast<std::size_t>(id)] : kInf;
+}
+
+std::optional<NodeId> ShortestPathTree::parent(NodeId id) const {
+  if (!reachable(id) || id == start_) return std::nullopt;
+  return parent_[static_cast<std::size_t>(id)];
+}
+
+std::vector<NodeId> ShortestPathTree::pathTo(NodeId goal) const {
+  std::vector<NodeId> path;
+  if (!reachable(goal)) return path;
+  for (NodeId n = goal;; n = parent_[static_cast<std::size_t>(n)]) {
+    path.push_back(n);
+    if (n == start_) break;
+  }
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+ShortestPathTree dijkstra(const Roadmap& roadmap, NodeId start, const EdgeFilter& filter) {
+  checkNode(roadmap, start);
+  const std::size_t n = roadmap.nodeCount();
+  ShortestPathTree tree;
+  tree.start_ = start;
+  tree.distance_m_.assign(n, kInf);
+  tree.parent_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) tree.parent_[i] = static_cast<NodeId>(i);
+  std::vector<char> settled(n, 0);
+  MinQueue open;
+  tree.distance_m_[static_cast<std::size_t>(start)] = 0.0;
+  open.push({0.0, start});
+  while (!open.empty()) {
+    const QueueEntry top = open.top();
+    open.pop();
+    const auto u = static_cast<std::size_t>(top.id);
+    if (settled[u]) continue;  // a stale entry (lazy deletion)
+    settled[u] = 1;
+    for (const RoadmapEdge& e : roadmap.neighbours(top.id)) {
+      const auto v = static_cast<std::size_t>(e.to);
+      if (settled[v]) continue;
+      const double d = top.key + e.length_m;
+      if (d >= tree.distance_m_[v]) continue;
+      if (filter && !filter(top.id, e.to, e.length_m)) continue;
+      tree.distance_m_[v] = d;
+      tree.parent_[v] = top.id;
+      open.push({d, e.to});
+    }
+  }
+  return tree;
+}
+
+std::optional<GraphPath> astar(const Roadmap& roadmap, NodeId start, NodeId goal,
+                               const EdgeFilter& filter) {
+  checkNode(roadmap, start);
+  checkNode(roadmap, goal);
+  const std::size_t n = roadmap.nodeCount();
+  const Vec3 goal_p = roadmap.node(goal).position_m;
+  std::vector<double> g(n, kInf);
+  std::vector<NodeId> parent(n);
+  std::vector<char> closed(n, 0);
+  MinQueue open;
+  g[static_cast<std::size_t>(start)] = 0.0;
+  parent[static_cast<std::size_t>(start)] = start;
+  open.push({(roadmap.node(start).position_m - goal_p).norm(), start});
+  while (!open.empty()) {
+    const QueueEntry top = open.top();
+    open.pop();
+    const auto u = static_cast<std::size_t>(top.id);
+    if (closed[u]) continue;
+    closed[u] = 1;
+    if (top.id == goal) {
+      GraphPath path;
+      path.length_m = g[u];
+      for (NodeId k = goal;; k = parent[static_cast<std::size_t>(k)]) {
+        path.nodes.push_back(k);
+        if (k == start) break;
+      }
+      std::reverse(path.nodes.begin(), path.nodes.end());
+      return path;
+    }
+    for (const RoadmapEdge& e : roadmap.neighbours(top.id)) {
+      const auto v = static_cast<std::size_t>(e.to);
+      if (closed[v]) continue;
+      const double d = g[u] + e.length_m;
+      if (d >= g[v]) continue;
+      if (filter && !filter(top.id, e.to, e.length_m)) continue;
+      g[v] = d;
+      parent[v] = top.id;
+      open.push({d + (roadmap.node(e.to).position_m - goal_p).norm(), e.to});
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace dep

@@ -1,0 +1,5 @@
+name: nan_value
+bounds: {min: [-3, -2, 0], max: [3, .nan, 2.6]}
+start: {position: [0, 0, 1]}
+geometry:
+  - box: {size: [1, 1, 1], pose: {position: [2, 1, 0.5]}}

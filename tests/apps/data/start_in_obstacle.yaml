@@ -1,0 +1,5 @@
+name: start_in_obstacle
+bounds: {min: [-3, -2, 0], max: [3, 2, 2.6]}
+start: {position: [2, 1, 0.5]}
+geometry:
+  - box: {size: [1, 1, 1], pose: {position: [2, 1, 0.5]}}

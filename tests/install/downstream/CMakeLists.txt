@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.25)
+project(dep_downstream LANGUAGES CXX)
+find_package(dep 0.1 REQUIRED)
+add_executable(downstream main.cc)
+target_link_libraries(downstream PRIVATE dep::map dep::sim dep::io)

@@ -1,0 +1,11 @@
+# test_planning: nearest neighbours (kd-tree vs linear oracle), roadmap and graph search (vs
+# Floyd-Warshall), collision checking (vs analytic sweep and dense sampling), gain (vs brute
+# force), ParamSet and PlannerRegistry.
+dep_add_test(test_planning
+  SOURCES
+    test_nearest_neighbors.cc
+    test_roadmap_search.cc
+    test_collision_checker.cc
+    test_gain_evaluator.cc
+    test_param_set_registry.cc
+  LIBS dep::planning)
