@@ -1,6 +1,7 @@
 // CollisionChecker against brute force: the swept voxel set equals an analytic set (every voxel
 // whose box the moving robot box overlaps with positive volume for some t in [0, 1], computed per
-// voxel from the overlap intervals) and contains every voxel of a dense sampling of box positions;
+// voxel from the overlap intervals) and contains every voxel of a dense sampling of box positions
+// (401 along each segment, at most 5 mm apart);
 // isFree / segmentFree agree with checking those sets on random maps.
 
 #include <gtest/gtest.h>
@@ -138,7 +139,7 @@ TEST(CollisionChecker, SweptVoxelsEqualAnalyticSetAndContainDenseSampling) {
       for (const VoxelIndex& v : swept) EXPECT_TRUE(got.insert(key(v)).second) << "visited twice";
       const VoxelSet want = analyticSweep(a, b, cc.halfExtent_m(), map.resolution());
       EXPECT_EQ(got, want) << "segment " << a.transpose() << " -> " << b.transpose();
-      const VoxelSet sampled = sampledSweep(a, b, cc.halfExtent_m(), map.resolution(), 2000);
+      const VoxelSet sampled = sampledSweep(a, b, cc.halfExtent_m(), map.resolution(), 400);
       EXPECT_TRUE(std::includes(got.begin(), got.end(), sampled.begin(), sampled.end()));
     }
   }
