@@ -93,7 +93,11 @@ INSTANTIATE_TEST_SUITE_P(Inputs, CliBadScenario,
                                          BadInput{"missing_mesh.yaml", "no_such_mesh.dae"},
                                          BadInput{"empty_world.yaml", "empty"},
                                          BadInput{"start_in_obstacle.yaml", "start"},
-                                         BadInput{"does_not_exist.yaml", "does_not_exist.yaml"}));
+                                         BadInput{"does_not_exist.yaml", "does_not_exist.yaml"}),
+                         [](const testing::TestParamInfo<BadInput>& info) {
+                           std::string name = info.param.file;
+                           return name.substr(0, name.find('.'));
+                         });
 
 TEST(Cli, MissingMeshIsAWarningWithoutStrict) {
   const Result r = run("world info " + data("missing_mesh.yaml"));
