@@ -1,7 +1,10 @@
 // The `dep` command line: one executable, one subcommand per tool.
 
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -173,17 +176,20 @@ int runFlyCommand(const GlobalOptions& g, const FlyArgs& a) {
   o.max_time_s = a.max_time_s;
   o.start_scan = !a.no_scan;
   if (!g.quiet) {
-    o.progress = [](const dep::FlyProgress& p) {
-      std::fprintf(stderr, "\r  t %7.1f s  coverage %5.1f%%  waypoint %zu/%zu  collisions %d/%d   ",
-                   p.time_s, 100.0 * p.coverage, p.waypoint, p.waypoints, p.static_collisions,
-                   p.dynamic_collisions);
+    // A terminal gets a line rewritten every simulated second; a log gets one line per 30 s.
+    const bool tty = isatty(fileno(stderr)) != 0;
+    o.progress = [tty](const dep::FlyProgress& p) {
+      if (!tty && static_cast<long>(std::lround(p.time_s)) % 30 != 0) return;
+      std::fprintf(stderr, "%s  t %7.1f s  coverage %5.1f%%  waypoint %zu/%zu  collisions %d/%d%s",
+                   tty ? "\r" : "", p.time_s, 100.0 * p.coverage, p.waypoint, p.waypoints,
+                   p.static_collisions, p.dynamic_collisions, tty ? "   " : "\n");
     };
   }
   const auto wall0 = std::chrono::steady_clock::now();
   dep::FlyResult result = dep::runFly(sc, o);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  if (!g.quiet) std::fprintf(stderr, "\n");
+  if (!g.quiet && isatty(fileno(stderr)) != 0) std::fprintf(stderr, "\n");
   Json params;
   params["path_file"] = a.path_file;
   params["waypoints"] = o.path.size();
