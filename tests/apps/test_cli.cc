@@ -94,8 +94,8 @@ INSTANTIATE_TEST_SUITE_P(Inputs, CliBadScenario,
                                          BadInput{"empty_world.yaml", "empty"},
                                          BadInput{"start_in_obstacle.yaml", "start"},
                                          BadInput{"does_not_exist.yaml", "does_not_exist.yaml"}),
-                         [](const testing::TestParamInfo<BadInput>& info) {
-                           std::string name = info.param.file;
+                         [](const testing::TestParamInfo<BadInput>& param_info) {
+                           std::string name = param_info.param.file;
                            return name.substr(0, name.find('.'));
                          });
 
