@@ -6,7 +6,8 @@
 
 namespace dep {
 
-void PlannerRegistry::add(const std::string& name, const std::string& description, Factory factory) {
+void PlannerRegistry::add(const std::string& name, const std::string& description,
+                          Factory factory) {
   if (entries_.count(name) != 0) throw std::logic_error("planner registered twice: " + name);
   entries_[name] = {description, std::move(factory)};
 }

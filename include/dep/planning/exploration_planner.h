@@ -65,22 +65,22 @@ class TerminationCondition {
 /// through its own constructor, and declares it in specs()).
 struct PlanningContext {
   const OccupancyMap* map = nullptr;
-  const Esdf* esdf = nullptr;                  ///< may be null if the planner does not use it
+  const Esdf* esdf = nullptr;  ///< may be null if the planner does not use it
   const CollisionChecker* collision = nullptr;
   const ObstaclePredictor* obstacles = nullptr;  ///< tracked moving obstacles; may be null
   Rng* rng = nullptr;
   const SimClock* clock = nullptr;
   LogSink log;
-  Aabb bounds;                                 ///< exploration bounds
+  Aabb bounds;  ///< exploration bounds
   RobotParams robot;
   CameraParams sensor;
 };
 
 /// Why and from where to plan.
 struct PlanningRequest {
-  Pose current;                     ///< odometry
+  Pose current;  ///< odometry
   Vec3 velocity_mps = Vec3::Zero();
-  double time_s = 0.0;              ///< simulated time
+  double time_s = 0.0;  ///< simulated time
   /// True when the current trajectory is threatened by a moving obstacle: plan an alternative
   /// quickly from the existing knowledge (DEP: through the roadmap with lambda_r, no sampling).
   bool replan = false;
@@ -90,8 +90,8 @@ struct PlanningRequest {
 /// The planner's answer.
 struct PlanningResult {
   PlanningStatus status = PlanningStatus::kNoProgress;
-  Trajectory trajectory;            ///< set when status == kTrajectory
-  std::string message;              ///< human-readable detail
+  Trajectory trajectory;  ///< set when status == kTrajectory
+  std::string message;    ///< human-readable detail
   /// Optional per-iteration figures (name, value) the session aggregates into metrics, e.g. DEP's
   /// optimisation ratios "opt_time_ratio".
   std::vector<std::pair<std::string, double>> stats;
@@ -101,8 +101,8 @@ struct PlanningResult {
 struct PlannerSpecs {
   bool uses_esdf = false;
   bool handles_dynamic_obstacles = false;
-  bool incremental = false;          ///< keeps and grows a structure across iterations
-  bool reads_ground_truth = false;   ///< only the Oracle
+  bool incremental = false;         ///< keeps and grows a structure across iterations
+  bool reads_ground_truth = false;  ///< only the Oracle
 };
 
 /// What a planner can show (for pictures and viewers).
@@ -113,9 +113,9 @@ struct PlannerData {
   };
   std::vector<Node> nodes;
   std::vector<std::pair<std::size_t, std::size_t>> edges;  ///< indices into nodes
-  std::vector<std::size_t> candidates;                      ///< goal candidates, indices into nodes
-  std::vector<Pose> last_path;                              ///< the last trajectory (after refinement)
-  std::vector<Pose> last_unrefined_path;                    ///< before refinement, if any
+  std::vector<std::size_t> candidates;                     ///< goal candidates, indices into nodes
+  std::vector<Pose> last_path;            ///< the last trajectory (after refinement)
+  std::vector<Pose> last_unrefined_path;  ///< before refinement, if any
 };
 
 /// An exploration planner. Non-copyable; one instance per run.
