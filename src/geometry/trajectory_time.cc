@@ -222,28 +222,40 @@ TrajectoryProfile TrajectoryProfile::build(const RobotParams& robot, const Motio
   return prof;
 }
 
+namespace {
+
+// The first path nodes for a profile starting in `start`: its pose and, when moving, a lead-in of
+// twice the braking distance along the current motion (so any corner can follow). Returns the
+// entry speed along the path through `speed`.
+std::vector<Vec4> startNodes(const RobotParams& robot, double rho, const MotionState& start,
+                             double* speed) {
+  std::vector<Vec4> nodes;
+  nodes.emplace_back(start.position_m.x(), start.position_m.y(), start.position_m.z(),
+                     rho * start.yaw_rad);
+  const Vec4 vel(start.velocity_mps.x(), start.velocity_mps.y(), start.velocity_mps.z(),
+                 rho * start.yaw_rate_radps);
+  *speed = vel.norm();
+  if (*speed > kSpeedEps) {
+    const Vec4 e = vel / *speed;
+    const Limits lim = lineLimits(robot, rho, e);
+    *speed = std::min(*speed, lim.speed);
+    nodes.push_back(nodes.front() + (*speed * *speed / lim.accel) * e);
+  } else {
+    *speed = 0.0;
+  }
+  return nodes;
+}
+
+}  // namespace
+
 TrajectoryProfile TrajectoryProfile::fromWaypoints(const RobotParams& robot,
                                                    const MotionModelParams& model,
                                                    const MotionState& start,
                                                    const std::vector<Pose>& waypoints) {
   if (waypoints.empty()) return brake(robot, model, start);
   const double rho = robot.max_speed_mps / robot.max_yaw_rate_radps;
-  std::vector<Vec4> nodes;
-  nodes.reserve(waypoints.size() + 2);
-  nodes.emplace_back(start.position_m.x(), start.position_m.y(), start.position_m.z(),
-                     rho * start.yaw_rad);
-  const Vec4 vel(start.velocity_mps.x(), start.velocity_mps.y(), start.velocity_mps.z(),
-                 rho * start.yaw_rate_radps);
-  double speed = vel.norm();
-  if (speed > kSpeedEps) {
-    // Lead-in: twice the braking distance along the current motion, so any corner can follow.
-    const Vec4 e = vel / speed;
-    const Limits lim = lineLimits(robot, rho, e);
-    speed = std::min(speed, lim.speed);
-    nodes.push_back(nodes.front() + (speed * speed / lim.accel) * e);
-  } else {
-    speed = 0.0;
-  }
+  double speed = 0.0;
+  std::vector<Vec4> nodes = startNodes(robot, rho, start, &speed);
   std::vector<int> waypoint_nodes(waypoints.size());
   double yaw_prev = nodes.back()[3] / rho;
   for (std::size_t i = 0; i < waypoints.size(); ++i) {
@@ -261,20 +273,8 @@ TrajectoryProfile TrajectoryProfile::yawScan(const RobotParams& robot,
                                              const MotionModelParams& model,
                                              const MotionState& start, double angle_rad) {
   const double rho = robot.max_speed_mps / robot.max_yaw_rate_radps;
-  std::vector<Vec4> nodes;
-  nodes.emplace_back(start.position_m.x(), start.position_m.y(), start.position_m.z(),
-                     rho * start.yaw_rad);
-  const Vec4 vel(start.velocity_mps.x(), start.velocity_mps.y(), start.velocity_mps.z(),
-                 rho * start.yaw_rate_radps);
-  double speed = vel.norm();
-  if (speed > kSpeedEps) {
-    const Vec4 e = vel / speed;
-    const Limits lim = lineLimits(robot, rho, e);
-    speed = std::min(speed, lim.speed);
-    nodes.push_back(nodes.front() + (speed * speed / lim.accel) * e);
-  } else {
-    speed = 0.0;
-  }
+  double speed = 0.0;
+  std::vector<Vec4> nodes = startNodes(robot, rho, start, &speed);
   Vec4 target = nodes.back();
   target[3] = rho * (start.yaw_rad + angle_rad);
   if ((target - nodes.back()).norm() > kLengthEps) nodes.push_back(target);

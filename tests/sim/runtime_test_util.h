@@ -1,8 +1,6 @@
 #pragma once
-// Small scene builders for the runtime tests (kept local so these tests do not depend on the
-// primitive builders of triangle_mesh.cc).
+// Small scene builders for the runtime tests.
 
-#include <array>
 #include <cstdint>
 
 #include "dep/core/aabb.h"
@@ -13,25 +11,9 @@ namespace dep::test {
 
 /// Appends the 12 triangles of an axis-aligned box.
 inline void addBox(TriangleMesh* m, const Aabb& b) {
-  const auto base = static_cast<std::uint32_t>(m->vertices.size());
-  for (int i = 0; i < 8; ++i) {
-    m->vertices.emplace_back(static_cast<float>((i & 1) ? b.max.x() : b.min.x()),
-                             static_cast<float>((i & 2) ? b.max.y() : b.min.y()),
-                             static_cast<float>((i & 4) ? b.max.z() : b.min.z()));
-  }
-  static constexpr std::array<std::array<std::uint32_t, 3>, 12> kTris = {{{0, 2, 3},
-                                                                          {0, 3, 1},
-                                                                          {4, 5, 7},
-                                                                          {4, 7, 6},
-                                                                          {0, 1, 5},
-                                                                          {0, 5, 4},
-                                                                          {2, 6, 7},
-                                                                          {2, 7, 3},
-                                                                          {0, 4, 6},
-                                                                          {0, 6, 2},
-                                                                          {1, 3, 7},
-                                                                          {1, 7, 5}}};
-  for (const auto& t : kTris) m->triangles.push_back({base + t[0], base + t[1], base + t[2]});
+  Isometry3 at = Isometry3::Identity();
+  at.translate(b.center());
+  m->append(makeBoxMesh(b.size()), at);
 }
 
 /// Appends one triangle.
