@@ -2,3 +2,7 @@
 foreach(part map planning sim session)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake)
 endforeach()
+# Parts still being written may not have their file yet.
+foreach(part tracker optimizer explore planners)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake OPTIONAL)
+endforeach()

@@ -10,7 +10,7 @@ add_custom_command(OUTPUT ${DEP_EMBEDDED_SCENARIOS_CC}
   DEPENDS ${DEP_BUILTIN_SCENARIO_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/embed_scenarios.cmake
   COMMENT "Embedding the built-in scenarios"
   VERBATIM)
-dep_add_component(io SOURCES scenario_loader.cc builtin_scenarios.cc image.cc
+dep_add_component(io SOURCES scenario_loader.cc builtin_scenarios.cc image.cc params_file.cc
   ${DEP_EMBEDDED_SCENARIOS_CC})
 target_include_directories(dep_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dep_io PUBLIC dep_core dep_geometry dep_sim PRIVATE yaml-cpp nlohmann_json::nlohmann_json PNG::PNG)
+target_link_libraries(dep_io PUBLIC dep_core dep_geometry dep_sim dep_planning PRIVATE yaml-cpp nlohmann_json::nlohmann_json PNG::PNG)

@@ -9,3 +9,7 @@ dep_add_test(test_planning
     test_gain_evaluator.cc
     test_param_set_registry.cc
   LIBS dep::planning)
+# Each part keeps its own test target in its own file.
+foreach(part tracker optimizer)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake OPTIONAL)
+endforeach()

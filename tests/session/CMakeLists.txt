@@ -6,3 +6,6 @@ dep_add_test(test_world_render SOURCES test_image.cc test_world_render.cc
 # starts, walkers that stay in free space, and every room reachable.
 dep_add_test(test_builtin_scenario_data SOURCES test_builtin_scenario_data.cc
   LIBS dep::io dep::sim)
+foreach(part explore roadmap params)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake OPTIONAL)
+endforeach()

@@ -14,6 +14,7 @@
 #include "dep/core/robot_params.h"
 #include "dep/core/types.h"
 #include "dep/geometry/camera_model.h"
+#include "dep/planning/param_set.h"
 
 namespace dep {
 
@@ -21,6 +22,7 @@ class OccupancyMap;
 class Esdf;
 class CollisionChecker;
 class ObstaclePredictor;
+struct MapUpdate;
 
 /// A trajectory: waypoints with yaw, flown in order by the vehicle (which translates and yaws at
 /// the same time). The first waypoint is the start (the current pose).
@@ -137,6 +139,13 @@ class ExplorationPlanner {
   /// Fills `data` with the planner's current structures.
   virtual void plannerData(PlannerData& data) const = 0;
   [[nodiscard]] virtual PlannerSpecs specs() const = 0;
+  /// Replanning hook: called by the session after every map integration (before the ESDF and
+  /// before the next plan()), so an incremental planner can flag what the change affects. The
+  /// update is only valid during the call. Default: nothing.
+  virtual void mapUpdated(const MapUpdate& update) { (void)update; }
+  /// The parameters in effect (defaults included), as dotted keys without the planner prefix, for
+  /// metrics and reports. Default: none.
+  [[nodiscard]] virtual ParamSet effectiveParams() const { return {}; }
 };
 
 }  // namespace dep

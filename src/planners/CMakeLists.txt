@@ -1,0 +1,6 @@
+# The exploration planners (DEP; the baselines come in their own folders) and their registration.
+dep_add_component(planners SOURCES
+  dep/dep_params.cc
+  dep/dep_planner.cc
+  builtin_planners.cc)
+target_link_libraries(dep_planners PUBLIC dep_planning dep_map dep_core dep_geometry)
