@@ -9,14 +9,19 @@
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "dep/core/config_error.h"
 #include "dep/core/paths.h"
 #include "dep/core/version.h"
 #include "dep/io/builtin_scenarios.h"
 #include "dep/io/image.h"
+#include "dep/io/params_file.h"
 #include "dep/io/scenario_loader.h"
+#include "dep/planners/builtin_planners.h"
+#include "dep/session/explore_session.h"
 #include "dep/session/fly_session.h"
 #include "dep/session/outputs.h"
 #include "dep/session/world_render.h"
@@ -161,15 +166,20 @@ struct FlyArgs {
   std::string sensor_preset;
 };
 
+// --sensor-preset paper: the paper's resolution and rate, keeping the scenario's range, noise and
+// mount.
+void applySensorPreset(const std::string& preset, dep::Scenario& sc) {
+  if (preset != "paper") return;
+  dep::CameraParams p = dep::CameraParams::paper();
+  p.range_m = sc.sensor.range_m;
+  p.noise_stddev_m = sc.sensor.noise_stddev_m;
+  p.mount_offset_m = sc.sensor.mount_offset_m;
+  sc.sensor = p;
+}
+
 int runFlyCommand(const GlobalOptions& g, const FlyArgs& a) {
   dep::Scenario sc = dep::loadScenario(a.scenario, loadOptions(g));
-  if (a.sensor_preset == "paper") {
-    dep::CameraParams p = dep::CameraParams::paper();
-    p.range_m = sc.sensor.range_m;
-    p.noise_stddev_m = sc.sensor.noise_stddev_m;
-    p.mount_offset_m = sc.sensor.mount_offset_m;
-    sc.sensor = p;
-  }
+  applySensorPreset(a.sensor_preset, sc);
   dep::FlyOptions o;
   o.path = dep::readWaypointsCsv(a.path_file);
   o.seed = a.seed;
@@ -219,6 +229,95 @@ int runFlyCommand(const GlobalOptions& g, const FlyArgs& a) {
               r.safety.static_collisions, r.safety.dynamic_collisions,
               r.safety.min_static_clearance_m, walker_clearance.c_str());
   std::printf("  wrote %s/{metrics.json,coverage.csv,trajectory.csv,map.bt}\n", a.out_dir.c_str());
+  return 0;
+}
+
+struct ExploreArgs {
+  std::string scenario = "cafe";
+  std::string planner = "dep";
+  std::string out_dir;
+  std::string params_file;
+  std::vector<std::string> overrides;
+  std::uint64_t seed = 0;
+  double max_time_s = 1800.0;
+  bool deterministic = false;
+  bool verbose = false;
+  std::string sensor_preset;
+};
+
+std::string optSeconds(const std::optional<double>& v) {
+  if (!v) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.1f s", *v);
+  return buf;
+}
+
+int runExploreCommand(const GlobalOptions& g, const ExploreArgs& a) {
+  dep::PlannerRegistry registry;
+  dep::registerBuiltinPlanners(registry);
+  // Cheap checks first, so a typo fails before the scenario and its ground truth are built.
+  if (!registry.has(a.planner)) (void)registry.create(a.planner, {});
+  dep::ParamSet params;
+  if (!a.params_file.empty()) params = dep::loadParamsFile(a.params_file);
+  for (const std::string& item : a.overrides) dep::applyParamOverride(params, item);
+  dep::checkParamGroups(params, a.planner, registry);
+  (void)dep::readSessionParams(params);
+
+  dep::Scenario sc = dep::loadScenario(a.scenario, loadOptions(g));
+  applySensorPreset(a.sensor_preset, sc);
+  dep::ExploreOptions o;
+  o.planner = a.planner;
+  o.params = params;
+  o.seed = a.seed;
+  o.max_time_s = a.max_time_s;
+  o.deterministic = a.deterministic;
+  // The session's and the planner's per-call details (debug) would drown the progress lines.
+  o.log = dep::LogSink(
+      [quiet = g.quiet, verbose = a.verbose](dep::LogLevel level, std::string_view msg) {
+        if ((level == dep::LogLevel::kDebug && !verbose) ||
+            (quiet && level < dep::LogLevel::kWarning)) {
+          return;
+        }
+        std::cerr << "dep: " << dep::toString(level) << ": " << msg << "\n";
+      });
+  const bool tty = isatty(fileno(stderr)) != 0;
+  if (!g.quiet) {
+    // A terminal gets a line rewritten every simulated second; a log gets one line per 30 s.
+    o.progress_period_s = tty ? 1.0 : 30.0;
+    o.progress = [tty](const dep::ExploreProgress& p) {
+      std::fprintf(stderr,
+                   "%s  t %7.1f s  coverage %5.1f%%  nodes %6zu  iterations %4d  replans %3d  "
+                   "collisions %d/%d%s",
+                   tty ? "\r" : "", p.time_s, 100.0 * p.coverage, p.nodes, p.iterations, p.replans,
+                   p.static_collisions, p.dynamic_collisions, tty ? "   " : "\n");
+    };
+  }
+  dep::ExploreResult result = dep::runExploration(sc, registry, o);
+  if (!g.quiet && tty) std::fprintf(stderr, "\n");
+  dep::writeExploreOutputs(result, a.out_dir);
+
+  const dep::RunRecord& r = result.record;
+  const dep::ExploreRecord& e = *r.explore;
+  std::printf("dep explore %s with %s: %s after %.1f s simulated (%.2f s wall)\n", sc.name.c_str(),
+              a.planner.c_str(), r.status.c_str(), r.duration_s, e.wall_time_s);
+  std::printf(
+      "  exploration time %s, coverage %.1f%% of %lld observable voxels, explored %.1f m^3\n",
+      optSeconds(e.exploration_time_s).c_str(), 100.0 * r.finalCoverage(),
+      static_cast<long long>(r.observable_voxels), r.finalExploredVolume_m3());
+  std::printf("  path %.1f m, mean speed %.3f m/s\n", r.path_length_m, r.meanSpeed_mps());
+  std::vector<double> plan_ms;
+  for (const auto& c : e.plan_calls) {
+    if (!c.replan) plan_ms.push_back(1e3 * c.cpu_s);
+  }
+  const auto s = dep::summarize(plan_ms);
+  std::printf("  %d iterations, plan time median %.1f ms, p95 %.1f ms (%s); %d replans\n",
+              e.iterations, s ? s->median : 0.0, s ? s->p95 : 0.0,
+              e.deterministic ? "measured, charged as fixed" : "measured", e.replans);
+  std::printf("  collisions: %d static, %d dynamic\n", r.safety.static_collisions,
+              r.safety.dynamic_collisions);
+  std::printf(
+      "  wrote %s/{metrics.json,timing.json,coverage.csv,trajectory.csv,map.bt,roadmap.png}\n",
+      a.out_dir.c_str());
   return 0;
 }
 
@@ -294,6 +393,37 @@ int main(int argc, char** argv) {
                   "default (160x120 @ 10 Hz) or paper (640x480 @ 30 Hz)")
       ->check(CLI::IsMember({"default", "paper"}));
 
+  ExploreArgs explore_args;
+  auto* explore = app.add_subcommand(
+      "explore",
+      "Explore a scenario with a planner (closed loop) and write metrics.json, timing.json, "
+      "coverage.csv, trajectory.csv, map.bt and roadmap.png");
+  explore->add_option("scenario", explore_args.scenario, "Built-in scenario name or scenario file")
+      ->capture_default_str();
+  explore->add_option("--planner", explore_args.planner, "Planner name")->capture_default_str();
+  explore->add_option("--out", explore_args.out_dir, "Output folder")->required();
+  explore->add_option("--seed", explore_args.seed, "Seed (sensor noise, planner sampling)")
+      ->capture_default_str();
+  explore->add_option("--params", explore_args.params_file,
+                      "Params file (YAML; groups session, compute, threat, tracker, collision, "
+                      "map, esdf, sim and <planner>)");
+  explore->add_option("--set", explore_args.overrides, "Override one parameter: key=value")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  explore->add_option("--max-time", explore_args.max_time_s, "Simulated time limit [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  explore->add_flag("--deterministic", explore_args.deterministic,
+                    "Charge a fixed simulated time per planning call (compute.fixed_s) instead of "
+                    "the measured CPU time, so runs repeat exactly");
+  explore->add_flag("-v,--verbose", explore_args.verbose,
+                    "Also print the session's and the planner's debug messages (every failed "
+                    "plan, every threat)");
+  explore
+      ->add_option("--sensor-preset", explore_args.sensor_preset,
+                   "default (160x120 @ 10 Hz) or paper (640x480 @ 30 Hz)")
+      ->check(CLI::IsMember({"default", "paper"}));
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (scenarios->parsed()) return runScenarios(scenarios_json);
@@ -303,6 +433,7 @@ int main(int argc, char** argv) {
                             render_reachable);
     }
     if (fly->parsed()) return runFlyCommand(g, fly_args);
+    if (explore->parsed()) return runExploreCommand(g, explore_args);
   } catch (const dep::ConfigError& e) {
     std::cerr << "dep: error: " << e.what() << "\n";
     return 2;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 #include <system_error>
@@ -452,6 +453,58 @@ Image readPng(const std::string& path) {
     }
   }
   return out;
+}
+
+std::vector<std::string> wrapText(const std::string& text, int columns) {
+  const auto cols = static_cast<std::size_t>(std::max(columns, 8));
+  std::vector<std::string> lines;
+  std::string line;
+  std::size_t i = 0;
+  while (i < text.size()) {
+    while (i < text.size() && text[i] == ' ') ++i;
+    std::size_t j = i;
+    while (j < text.size() && text[j] != ' ') ++j;
+    std::string word = text.substr(i, j - i);
+    i = j;
+    if (word.empty()) break;
+    while (word.size() > cols) {
+      if (!line.empty()) lines.push_back(line);
+      lines.push_back(word.substr(0, cols));
+      word = word.substr(cols);
+      line.clear();
+    }
+    if (line.empty()) {
+      line = word;
+    } else if (line.size() + 1 + word.size() <= cols) {
+      line += " " + word;
+    } else {
+      lines.push_back(line);
+      line = word;
+    }
+  }
+  if (!line.empty()) lines.push_back(line);
+  return lines;
+}
+
+double niceScaleLength_m(double max_m) {
+  double best = 0.1;
+  for (const double v : {0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0})
+    if (v <= max_m) best = v;
+  return best;
+}
+
+int drawScaleBar(Image* img, int x, int y, double m_per_px, double max_length_m, int scale) {
+  const int s = scale;
+  const double len_m = niceScaleLength_m(max_length_m);
+  const int len_px = static_cast<int>(std::lround(len_m / m_per_px));
+  char label[32];
+  std::snprintf(label, sizeof(label), "%.*f m", len_m < 1.0 ? 1 : 0, len_m);
+  img->drawText(x, y, label, colors::kBlack, s);
+  const int bar_y = y + kScaleBarOffsetPx * s;
+  img->fillRect(x, bar_y, x + len_px, bar_y + 3 * s - 1, colors::kBlack);
+  img->fillRect(x, bar_y - 2 * s, x + s - 1, bar_y + 3 * s - 1, colors::kBlack);
+  img->fillRect(x + len_px - s + 1, bar_y - 2 * s, x + len_px, bar_y + 3 * s - 1, colors::kBlack);
+  return std::max(len_px, Image::textSize(label, s).x());
 }
 
 }  // namespace dep

@@ -1,1 +1,18 @@
-// Being written.
+#include "dep/planners/builtin_planners.h"
+
+#include <memory>
+
+#include "dep/planners/dep/dep_planner.h"
+
+namespace dep {
+
+void registerBuiltinPlanners(PlannerRegistry& registry) {
+  registry.add("dep",
+               "Dynamic Exploration Planner (Xu, Deng & Shimada, RA-L 2021): incremental PRM, "
+               "weighted per-yaw gain, gain-rate selection, ESDF refinement, roadmap replanning",
+               [](const ParamSet& params) -> std::unique_ptr<ExplorationPlanner> {
+                 return std::make_unique<DepPlanner>(DepParams::fromParams(params));
+               });
+}
+
+}  // namespace dep

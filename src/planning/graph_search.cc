@@ -1,6 +1,7 @@
 #include "dep/planning/graph_search.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <queue>
 #include <stdexcept>
@@ -37,8 +38,10 @@ double ShortestPathTree::distance_m(NodeId id) const {
 }
 
 std::optional<NodeId> ShortestPathTree::parent(NodeId id) const {
-  if (!reachable(id) || id == start_) return std::nullopt;
-  return parent_[static_cast<std::size_t>(id)];
+  if (!reachable(id)) return std::nullopt;
+  const NodeId p = parent_[static_cast<std::size_t>(id)];
+  if (p == id) return std::nullopt;  // a source
+  return p;
 }
 
 std::vector<NodeId> ShortestPathTree::pathTo(NodeId goal) const {
@@ -46,7 +49,7 @@ std::vector<NodeId> ShortestPathTree::pathTo(NodeId goal) const {
   if (!reachable(goal)) return path;
   for (NodeId n = goal;; n = parent_[static_cast<std::size_t>(n)]) {
     path.push_back(n);
-    if (n == start_) break;
+    if (parent_[static_cast<std::size_t>(n)] == n) break;  // a source
   }
   std::reverse(path.begin(), path.end());
   return path;
@@ -54,16 +57,34 @@ std::vector<NodeId> ShortestPathTree::pathTo(NodeId goal) const {
 
 ShortestPathTree dijkstra(const Roadmap& roadmap, NodeId start, const EdgeFilter& filter) {
   checkNode(roadmap, start);
+  if (!filter) return dijkstraFrom(roadmap, {{start, 0.0}});
+  return dijkstraFrom(roadmap, {{start, 0.0}},
+                      [&filter](NodeId from, NodeId to, double length_m, double) {
+                        return filter(from, to, length_m);
+                      });
+}
+
+ShortestPathTree dijkstraFrom(const Roadmap& roadmap, const std::vector<SearchSource>& sources,
+                              const TimedEdgeFilter& filter) {
+  if (sources.empty()) throw std::invalid_argument("graph search: no source");
   const std::size_t n = roadmap.nodeCount();
   ShortestPathTree tree;
-  tree.start_ = start;
+  tree.start_ = sources.front().node;
   tree.distance_m_.assign(n, kInf);
   tree.parent_.resize(n);
   for (std::size_t i = 0; i < n; ++i) tree.parent_[i] = static_cast<NodeId>(i);
   std::vector<char> settled(n, 0);
   MinQueue open;
-  tree.distance_m_[static_cast<std::size_t>(start)] = 0.0;
-  open.push({0.0, start});
+  for (const SearchSource& s : sources) {
+    checkNode(roadmap, s.node);
+    if (!(s.offset_m >= 0.0) || !std::isfinite(s.offset_m))
+      throw std::invalid_argument("graph search: source offset must be finite and >= 0");
+    auto& d = tree.distance_m_[static_cast<std::size_t>(s.node)];
+    if (s.offset_m < d) {
+      d = s.offset_m;
+      open.push({s.offset_m, s.node});
+    }
+  }
   while (!open.empty()) {
     const QueueEntry top = open.top();
     open.pop();
@@ -75,7 +96,7 @@ ShortestPathTree dijkstra(const Roadmap& roadmap, NodeId start, const EdgeFilter
       if (settled[v]) continue;
       const double d = top.key + e.length_m;
       if (d >= tree.distance_m_[v]) continue;
-      if (filter && !filter(top.id, e.to, e.length_m)) continue;
+      if (filter && !filter(top.id, e.to, e.length_m, top.key)) continue;
       tree.distance_m_[v] = d;
       tree.parent_[v] = top.id;
       open.push({d, e.to});

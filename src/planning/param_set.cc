@@ -14,6 +14,17 @@ void ParamSet::set(const std::string& key, const std::string& value, const std::
 
 bool ParamSet::has(const std::string& key) const { return values_.count(key) != 0; }
 
+std::optional<std::string> ParamSet::peek(const std::string& key) const {
+  const auto it = values_.find(key);
+  if (it == values_.end()) return std::nullopt;
+  return it->second.value;
+}
+
+std::string ParamSet::source(const std::string& key) const {
+  const auto it = values_.find(key);
+  return it == values_.end() ? std::string() : it->second.source;
+}
+
 ParamSet ParamSet::sub(const std::string& prefix) const {
   ParamSet out;
   const std::string p = prefix + ".";

@@ -1,5 +1,6 @@
 #include "dep/session/outputs.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -7,12 +8,15 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
+#include <stdexcept>
 #include <system_error>
 
 #include "dep/core/config_error.h"
 #include "dep/core/files.h"
 #include "dep/core/version.h"
 #include "dep/map/octomap_export.h"
+#include "dep/planning/exploration_planner.h"
+#include "dep/session/roadmap_render.h"
 
 namespace dep {
 namespace {
@@ -38,7 +42,102 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
+Json vec3(const Vec3& v) { return Json::array({number(v.x()), number(v.y()), number(v.z())}); }
+
+Json optNumber(const std::optional<double>& v) { return v ? number(*v) : Json(nullptr); }
+
+// {median, p95, max} of a sample (nulls for an empty one, or when `hide` is set), times `scale`.
+Json summaryJson(const std::vector<double>& values, double scale, bool hide, bool with_p95 = true,
+                 bool with_count = false) {
+  const auto s = hide ? std::nullopt : summarize(values);
+  Json j = Json::object();
+  if (with_count) j["count"] = values.size();
+  j["median"] = s ? number(s->median * scale) : Json(nullptr);
+  if (with_p95) j["p95"] = s ? number(s->p95 * scale) : Json(nullptr);
+  j["max"] = s ? number(s->max * scale) : Json(nullptr);
+  return j;
+}
+
+std::vector<double> callCpu(const ExploreRecord& e, bool replan) {
+  std::vector<double> out;
+  for (const PlanCallRecord& c : e.plan_calls) {
+    if (c.replan == replan) out.push_back(c.cpu_s);
+  }
+  return out;
+}
+
+void addExploreMetrics(const ExploreRecord& e, Json& j) {
+  const bool hide = e.deterministic;
+  j["compute_mode"] = e.deterministic ? "deterministic" : "measured";
+  j["exploration_time_s"] = optNumber(e.exploration_time_s);
+  j["iterations"] = e.iterations;
+  j["replans"] = e.replans;
+  j["compute_time_s"] = hide ? Json(nullptr) : number(e.computeCpu_s());
+  j["charged_time_s"] = number(e.charged_s());  // simulated time: fixed charges are deterministic
+  j["plan_time_ms"] = summaryJson(callCpu(e, false), 1e3, hide);
+  j["replan_time_ms"] = summaryJson(callCpu(e, true), 1e3, hide);
+  j["replan_latency_s"] = summaryJson(e.replan_latency_s, 1.0, hide, false);
+  std::map<std::string, int> statuses;
+  for (const PlanCallRecord& c : e.plan_calls) ++statuses[c.status];
+  Json st = Json::object();
+  for (const auto& [name, n] : statuses) st[name] = n;
+  j["plan_statuses"] = st;
+  j["optimization"] = {{"time_ratio", optNumber(e.statMean("opt_time_ratio"))},
+                       {"length_ratio", optNumber(e.statMean("opt_length_ratio"))},
+                       {"distance_ratio", optNumber(e.statMean("opt_distance_ratio"))}};
+  Json stats = Json::object();
+  for (const auto& [name, values] : e.planner_stats) stats[name] = optNumber(e.statMean(name));
+  j["planner_stats"] = stats;
+  Json causes = Json::array();
+  for (const DynamicCollisionCause& c : e.dynamic_collision_causes) {
+    Json cj;
+    cj["time_s"] = number(c.time_s);
+    cj["walker"] = c.walker;
+    cj["walker_name"] = c.walker_name;
+    cj["robot_position"] = vec3(c.robot_position_m);
+    cj["walker_position"] = vec3(c.walker_position_m);
+    cj["tracked_before"] = c.tracked_before;
+    cj["first_seen_s"] = optNumber(c.first_seen_s);
+    causes.push_back(cj);
+  }
+  j["dynamic_collision_causes"] = causes;
+}
+
 }  // namespace
+
+std::optional<SampleSummary> summarize(std::vector<double> values) {
+  if (values.empty()) return std::nullopt;
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  SampleSummary s;
+  s.count = n;
+  s.median = n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+  // Nearest rank: the smallest value with at least 95% of the sample at or below it.
+  const auto rank = static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(n)));
+  s.p95 = values[std::max<std::size_t>(rank, 1) - 1];
+  s.max = values.back();
+  return s;
+}
+
+std::optional<double> ExploreRecord::statMean(const std::string& name) const {
+  const auto it = planner_stats.find(name);
+  if (it == planner_stats.end() || it->second.empty()) return std::nullopt;
+  double sum = 0.0;
+  for (double v : it->second) sum += v;
+  return sum / static_cast<double>(it->second.size());
+}
+
+double ExploreRecord::computeCpu_s() const {
+  double sum = 0.0;
+  for (const PlanCallRecord& c : plan_calls) sum += c.cpu_s;
+  return sum;
+}
+
+double ExploreRecord::charged_s() const {
+  double sum = 0.0;
+  for (const PlanCallRecord& c : plan_calls) sum += c.charged_s;
+  return sum;
+}
 
 std::optional<double> RunRecord::timeToCoverage(double level) const {
   for (const CoverageSample& s : coverage) {
@@ -87,9 +186,40 @@ std::string metricsJson(const RunRecord& r, const std::string& params_json) {
   j["collision_events"] = events;
   j["min_clearance_m"] = number(r.safety.min_static_clearance_m);
   j["min_walker_clearance_m"] = number(r.safety.min_walker_clearance_m);
+  if (r.explore) addExploreMetrics(*r.explore, j);
   for (const auto& [name, value] : r.extra) j[name] = number(value);
   Json params = Json::parse(params_json.empty() ? "{}" : params_json);
   j["params"] = params;
+  return j.dump(2) + "\n";
+}
+
+std::string timingJson(const RunRecord& r) {
+  if (!r.explore) throw std::invalid_argument("timingJson: not an exploration record");
+  const ExploreRecord& e = *r.explore;
+  Json j;
+  j["scenario"] = r.scenario;
+  j["planner"] = r.planner;
+  j["seed"] = r.seed;
+  j["compute_mode"] = e.deterministic ? "deterministic" : "measured";
+  j["wall_time_s"] = number(e.wall_time_s);
+  j["simulated_time_s"] = number(r.duration_s);
+  j["compute_time_s"] = number(e.computeCpu_s());
+  j["charged_time_s"] = number(e.charged_s());
+  j["plan_time_ms"] = summaryJson(callCpu(e, false), 1e3, false, true, true);
+  j["replan_time_ms"] = summaryJson(callCpu(e, true), 1e3, false, true, true);
+  j["replan_latency_s"] = summaryJson(e.replan_latency_s, 1.0, false, true, true);
+  j["session_cpu_s"] = {{"tracker", number(e.tracker_cpu_s)},
+                        {"integrate", number(e.integrate_cpu_s)},
+                        {"esdf", number(e.esdf_cpu_s)}};
+  Json calls = Json::array();
+  for (const PlanCallRecord& c : e.plan_calls) {
+    calls.push_back({{"time_s", number(c.time_s)},
+                     {"replan", c.replan},
+                     {"status", c.status},
+                     {"cpu_ms", number(c.cpu_s * 1e3)},
+                     {"charged_s", number(c.charged_s)}});
+  }
+  j["plan_calls"] = calls;
   return j.dump(2) + "\n";
 }
 
@@ -127,6 +257,26 @@ void writeRunOutputs(const RunRecord& record, const OccupancyMap& map,
   writeOctomapBinary(map, dir / "map.bt");
   writeFileAtomic(dir / "coverage.csv", coverage);
   writeFileAtomic(dir / "trajectory.csv", trajectory);
+  // metrics.json last: its presence marks a finished run.
+  writeFileAtomic(dir / "metrics.json", metrics);
+}
+
+void writeExploreRunOutputs(const RunRecord& record, const OccupancyMap& map,
+                            const PlannerData& planner_data, const std::string& params_json,
+                            const std::filesystem::path& dir) {
+  const std::string metrics = metricsJson(record, params_json);
+  const std::string timing = timingJson(record);
+  const std::string coverage = coverageCsv(record);
+  const std::string trajectory = trajectoryCsv(record);
+  const Image roadmap = renderRoadmap(map, planner_data, record.trajectory);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw ConfigError(dir.string(), "cannot create the output folder: " + ec.message());
+  writeOctomapBinary(map, dir / "map.bt");
+  writeFileAtomic(dir / "coverage.csv", coverage);
+  writeFileAtomic(dir / "trajectory.csv", trajectory);
+  writeFileAtomic(dir / "timing.json", timing);
+  roadmap.writePng((dir / "roadmap.png").string());
   // metrics.json last: its presence marks a finished run.
   writeFileAtomic(dir / "metrics.json", metrics);
 }

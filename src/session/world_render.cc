@@ -79,38 +79,6 @@ struct Layout {
 
 int swatchWidth(int s) { return 14 * s; }
 
-// Greedy word wrap to at most `columns` characters per line (long words are cut).
-std::vector<std::string> wrapWords(const std::string& text, int columns) {
-  const auto cols = static_cast<std::size_t>(std::max(columns, 8));
-  std::vector<std::string> lines;
-  std::string line;
-  std::size_t i = 0;
-  while (i < text.size()) {
-    while (i < text.size() && text[i] == ' ') ++i;
-    std::size_t j = i;
-    while (j < text.size() && text[j] != ' ') ++j;
-    std::string word = text.substr(i, j - i);
-    i = j;
-    if (word.empty()) break;
-    while (word.size() > cols) {
-      if (!line.empty()) lines.push_back(line);
-      lines.push_back(word.substr(0, cols));
-      word = word.substr(cols);
-      line.clear();
-    }
-    if (line.empty())
-      line = word;
-    else if (line.size() + 1 + word.size() <= cols)
-      line += " " + word;
-    else {
-      lines.push_back(line);
-      line = word;
-    }
-  }
-  if (!line.empty()) lines.push_back(line);
-  return lines;
-}
-
 Layout computeLayout(const Scenario& sc, const WorldRenderOptions& o) {
   o.validate();
   if (sc.bounds.empty()) throw ConfigError("bounds", "the scenario's bounds are empty");
@@ -155,7 +123,7 @@ Layout computeLayout(const Scenario& sc, const WorldRenderOptions& o) {
   L.title_y = L.pad;
   int y = L.title_y + kFontCellHeightPx * title_s;
   if (!sc.description.empty()) {
-    L.description_lines = wrapWords(sc.description, (image_w - 2 * L.pad) / (kFontCellWidthPx * s));
+    L.description_lines = wrapText(sc.description, (image_w - 2 * L.pad) / (kFontCellWidthPx * s));
     y += L.pad / 2;
     L.description_y = y;
     y += kFontCellHeightPx * s * static_cast<int>(L.description_lines.size());
@@ -618,28 +586,13 @@ void drawBounds(const Scenario& sc, const Layout& L, Image* img) {
                     t, true);
 }
 
-double niceScaleLength(double max_m) {
-  double best = 0.1;
-  for (const double v : {0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0})
-    if (v <= max_m) best = v;
-  return best;
-}
-
 void drawFooter(const Scenario& sc, const WorldRenderOptions& o, const Layout& L, Image* img) {
   const int s = L.scale;
   const WorldPixelMap& m = L.map;
   int x = L.pad;
   const int y = L.footer_y;
-  // Scale bar.
-  const double len_m = niceScaleLength(0.22 * m.map_width_px * m.resolution_m);
-  const int len_px = static_cast<int>(std::lround(len_m / m.resolution_m));
-  const std::string label = formatNumber(len_m, len_m < 1.0 ? 1 : 0) + " m";
-  img->drawText(x, y, label, colors::kBlack, s);
-  const int bar_y = y + 10 * s;
-  img->fillRect(x, bar_y, x + len_px, bar_y + 3 * s - 1, colors::kBlack);
-  img->fillRect(x, bar_y - 2 * s, x + s - 1, bar_y + 3 * s - 1, colors::kBlack);
-  img->fillRect(x + len_px - s + 1, bar_y - 2 * s, x + len_px, bar_y + 3 * s - 1, colors::kBlack);
-  x += std::max(len_px, Image::textSize(label, s).x()) + 16 * s;
+  x += drawScaleBar(img, x, y, m.resolution_m, 0.22 * m.map_width_px * m.resolution_m, s) + 16 * s;
+  const int bar_y = y + kScaleBarOffsetPx * s;
   // Axes: +x to the right, +y up.
   const int ax = x;
   const int ay = bar_y + 3 * s;

@@ -240,5 +240,49 @@ TEST(GraphSearch, DeterministicAndHandBuilt) {
   EXPECT_THROW((void)astar(rm, 0, 9), std::out_of_range);
 }
 
+TEST(GraphSearch, MultiSourceDijkstraMatchesFloydWarshallWithOffsets) {
+  Rng rng(21);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Roadmap rm = randomGraph(rng, 30, 0.12);
+    const auto fw = floydWarshall(rm, {});
+    std::vector<SearchSource> sources;
+    for (int s = 0; s < 3; ++s)
+      sources.push_back({static_cast<NodeId>(rng.uniformIndex(30)), rng.uniform(0.0, 4.0)});
+    std::vector<double> seen_from;  // from_distance_m values the filter was given
+    const ShortestPathTree tree =
+        dijkstraFrom(rm, sources, [&](NodeId, NodeId, double, double from_distance_m) {
+          seen_from.push_back(from_distance_m);
+          return true;
+        });
+    for (NodeId v = 0; v < 30; ++v) {
+      double expected = kInf;
+      for (const SearchSource& s : sources)
+        expected = std::min(
+            expected,
+            s.offset_m + fw[static_cast<std::size_t>(s.node)][static_cast<std::size_t>(v)]);
+      if (expected == kInf) {
+        EXPECT_FALSE(tree.reachable(v));
+        continue;
+      }
+      ASSERT_TRUE(tree.reachable(v));
+      EXPECT_NEAR(tree.distance_m(v), expected, 1e-9);
+      // The path starts at a source whose offset plus the path length is the distance.
+      const std::vector<NodeId> path = tree.pathTo(v);
+      ASSERT_FALSE(path.empty());
+      double offset = kInf;
+      for (const SearchSource& s : sources)
+        if (s.node == path.front()) offset = std::min(offset, s.offset_m);
+      ASSERT_LT(offset, kInf) << "path does not start at a source";
+      double len = 0.0;
+      for (std::size_t i = 1; i < path.size(); ++i)
+        len += (rm.node(path[i]).position_m - rm.node(path[i - 1]).position_m).norm();
+      EXPECT_NEAR(offset + len, expected, 1e-9);
+    }
+    for (double d : seen_from) EXPECT_TRUE(std::isfinite(d));
+  }
+  EXPECT_THROW((void)dijkstraFrom(randomGraph(rng, 3, 1.0), {}), std::invalid_argument);
+  EXPECT_THROW((void)dijkstraFrom(randomGraph(rng, 3, 1.0), {{0, -1.0}}), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace dep

@@ -119,6 +119,33 @@ class Image {
   std::vector<std::uint8_t> data_;
 };
 
+/// Greedy word wrap of `text` into lines of at most `columns` characters (at least 8); words
+/// longer than a line are cut. Runs of spaces collapse; an empty text gives no lines.
+[[nodiscard]] std::vector<std::string> wrapText(const std::string& text, int columns);
+
+/// The largest of 0.1, 0.2, 0.5, 1, 2, 5, ..., 200, 500 m that is <= max_m (0.1 m if none is):
+/// a round length for a scale bar.
+[[nodiscard]] double niceScaleLength_m(double max_m);
+
+/// Rows below the top of a scale bar's label at which drawScaleBar puts the bar, per font scale.
+inline constexpr int kScaleBarOffsetPx = 10;
+
+/// Draws a black scale bar for a picture of `m_per_px` metres per pixel: its label ("2 m") with
+/// the top-left corner at (x, y), and kScaleBarOffsetPx * scale rows lower a bar of
+/// niceScaleLength_m(max_length_m) with end ticks, 3 * scale rows thick. Returns the width it
+/// covers [px] (the longer of bar and label).
+int drawScaleBar(Image* img, int x, int y, double m_per_px, double max_length_m, int scale);
+
+/// Draws a horizontal colour bar filling [x0, x1] x [y0, y1] (inclusive): column x shows
+/// `color_at((x - x0) / (x1 - x0))`, framed in grey. Ignored if x1 <= x0.
+template <class ColorAt>
+void drawColorBar(Image* img, int x0, int y0, int x1, int y1, ColorAt&& color_at) {
+  if (x1 <= x0) return;
+  for (int x = x0; x <= x1; ++x)
+    img->fillRect(x, y0, x, y1, color_at(static_cast<double>(x - x0) / (x1 - x0)));
+  img->drawRect(x0, y0, x1, y1, colors::kGray);
+}
+
 /// Reads a PNG (any bit depth or colour type; alpha is composited over white) into an RGB image.
 /// Throws ConfigError naming the path if it cannot be read.
 [[nodiscard]] Image readPng(const std::string& path);

@@ -16,13 +16,24 @@ namespace dep {
 /// for edges the search reaches), so it may be expensive (e.g. a collision re-check).
 using EdgeFilter = std::function<bool(NodeId from, NodeId to, double length_m)>;
 
+/// Like EdgeFilter, also given the shortest distance from the search's sources to `from` (final
+/// when the filter is called), e.g. to estimate when the robot would fly the edge.
+using TimedEdgeFilter =
+    std::function<bool(NodeId from, NodeId to, double length_m, double from_distance_m)>;
+
+/// A start of a multi-source search: a node and the distance already travelled to reach it.
+struct SearchSource {
+  NodeId node = 0;
+  double offset_m = 0.0;  ///< >= 0
+};
+
 /// The result of a single-source search: shortest distances and the tree of shortest paths.
 class ShortestPathTree {
  public:
   /// An empty tree (no start, nothing reachable).
   ShortestPathTree() = default;
 
-  /// The node the search started from.
+  /// The node the search started from (the first source of a multi-source search).
   [[nodiscard]] NodeId start() const { return start_; }
   /// Number of nodes the tree covers (the roadmap's node count at search time).
   [[nodiscard]] std::size_t size() const { return distance_m_.size(); }
@@ -30,18 +41,20 @@ class ShortestPathTree {
   [[nodiscard]] bool reachable(NodeId id) const;
   /// Shortest path length from the start [m]; +infinity if unreachable or unknown.
   [[nodiscard]] double distance_m(NodeId id) const;
-  /// The predecessor of `id` on its shortest path; nothing for the start and unreachable nodes.
+  /// The predecessor of `id` on its shortest path; nothing for sources and unreachable nodes.
   [[nodiscard]] std::optional<NodeId> parent(NodeId id) const;
-  /// The nodes from the start to `goal` (both included); empty if `goal` is unreachable.
+  /// The nodes from the start (the source the path begins at) to `goal` (both included); empty if
+  /// `goal` is unreachable.
   [[nodiscard]] std::vector<NodeId> pathTo(NodeId goal) const;
   /// All distances, indexed by node id (+infinity where unreachable).
   [[nodiscard]] const std::vector<double>& distances_m() const { return distance_m_; }
 
  private:
-  friend ShortestPathTree dijkstra(const Roadmap&, NodeId, const EdgeFilter&);
+  friend ShortestPathTree dijkstraFrom(const Roadmap&, const std::vector<SearchSource>&,
+                                       const TimedEdgeFilter&);
   NodeId start_ = 0;
   std::vector<double> distance_m_;
-  std::vector<NodeId> parent_;  // the node itself for the start and unreachable nodes
+  std::vector<NodeId> parent_;  // the node itself for sources and unreachable nodes
 };
 
 /// Dijkstra's algorithm from `start` over the edges `filter` allows. Ties are settled in node id
@@ -49,6 +62,14 @@ class ShortestPathTree {
 /// O((V + E) log V).
 [[nodiscard]] ShortestPathTree dijkstra(const Roadmap& roadmap, NodeId start,
                                         const EdgeFilter& filter = {});
+
+/// Dijkstra from several sources at once, each starting at its offset (a virtual start joined to
+/// every source), over the edges `filter` allows. Deterministic (ties by node id). Throws
+/// std::out_of_range for an unknown source, std::invalid_argument for no source or a negative or
+/// non-finite offset. O((V + E) log V).
+[[nodiscard]] ShortestPathTree dijkstraFrom(const Roadmap& roadmap,
+                                            const std::vector<SearchSource>& sources,
+                                            const TimedEdgeFilter& filter = {});
 
 /// A path through the roadmap.
 struct GraphPath {

@@ -3,6 +3,7 @@
 /// without the planning layer knowing any file format.
 
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -17,6 +18,10 @@ class ParamSet {
   /// Sets `key` to `value`; `source` names where it came from (for error messages).
   void set(const std::string& key, const std::string& value, const std::string& source = "");
   [[nodiscard]] bool has(const std::string& key) const;
+  /// The text of `key` without marking it used (for reports and serialisation); nothing if absent.
+  [[nodiscard]] std::optional<std::string> peek(const std::string& key) const;
+  /// Where `key` came from, as given to set() ("" if absent or none was given).
+  [[nodiscard]] std::string source(const std::string& key) const;
   /// The keys under `prefix` + "." with the prefix removed (e.g. sub("dep")).
   [[nodiscard]] ParamSet sub(const std::string& prefix) const;
 

@@ -2,6 +2,7 @@
 /// @file What one run (a flown path or an exploration) produced, in memory, before it is written.
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
@@ -29,8 +30,71 @@ struct CoverageSample {
 /// The coverage levels reported as time_to_coverage_s.
 inline constexpr double kCoverageLevels[] = {0.5, 0.8, 0.9, 0.95, 0.99};
 
-/// Everything a run records. Deterministic content only (no wall-clock figures), so two
-/// deterministic runs give identical records.
+/// Median, 95th percentile and maximum of a sample.
+struct SampleSummary {
+  std::size_t count = 0;
+  double median = 0.0;
+  double p95 = 0.0;  ///< nearest-rank 95th percentile
+  double max = 0.0;
+};
+
+/// Summary of `values` (any order), nothing for an empty sample. O(n log n).
+[[nodiscard]] std::optional<SampleSummary> summarize(std::vector<double> values);
+
+/// One planning call of an exploration run.
+struct PlanCallRecord {
+  double time_s = 0.0;     ///< simulated time of the call [s]
+  bool replan = false;     ///< PlanningRequest::replan
+  std::string status;      ///< toString(PlanningStatus)
+  double cpu_s = 0.0;      ///< measured thread CPU time of plan() [s] (machine-dependent)
+  double charged_s = 0.0;  ///< simulated time charged for it [s]
+};
+
+/// Why a dynamic collision happened, judged with the simulator's truth (planners never see it).
+struct DynamicCollisionCause {
+  double time_s = 0.0;  ///< start of the contact episode [s]
+  int walker = -1;      ///< walker index (scenario order)
+  std::string walker_name;
+  Vec3 robot_position_m = Vec3::Zero();
+  Vec3 walker_position_m = Vec3::Zero();  ///< base of the walker's box (Walker::position_m)
+  /// A confirmed track was within 1 m of the walker's box during the 3 s before the contact.
+  bool tracked_before = false;
+  /// TrackedObstacle::first_seen_s of the last confirmed track matched to this walker before the
+  /// contact, if any was.
+  std::optional<double> first_seen_s;
+};
+
+/// What an exploration run adds to a RunRecord (mode "explore").
+struct ExploreRecord {
+  bool deterministic = false;  ///< compute mode: fixed charges, no budgets, no CPU figures
+  /// Simulated time at which the planner declared completion, if it did.
+  std::optional<double> exploration_time_s;
+  int iterations = 0;                      ///< replan=false plan() calls
+  int replans = 0;                         ///< replan=true plan() calls
+  std::vector<PlanCallRecord> plan_calls;  ///< every plan() call in order
+  /// Per threat answered with a command (new trajectory or stop): simulated time from the frame
+  /// the threat was first detected to the command [s].
+  std::vector<double> replan_latency_s;
+  /// Every PlanningResult::stats value by name (sorted by name), in call order.
+  std::map<std::string, std::vector<double>> planner_stats;
+  std::vector<DynamicCollisionCause> dynamic_collision_causes;
+  /// Measured CPU time [s] of the session's own per-frame work (machine-dependent).
+  double tracker_cpu_s = 0.0;
+  double integrate_cpu_s = 0.0;
+  double esdf_cpu_s = 0.0;
+  double wall_time_s = 0.0;  ///< wall-clock duration of the run [s] (machine-dependent)
+
+  /// Mean of the planner stat `name`, if it was ever reported.
+  [[nodiscard]] std::optional<double> statMean(const std::string& name) const;
+  /// Total measured planner CPU time over all calls [s].
+  [[nodiscard]] double computeCpu_s() const;
+  /// Total simulated time charged for planning [s].
+  [[nodiscard]] double charged_s() const;
+};
+
+/// Everything a run records. Apart from the measured figures of ExploreRecord (CPU and wall
+/// times, which metrics.json omits in deterministic mode), deterministic content only, so two
+/// deterministic runs give identical metrics.
 struct RunRecord {
   std::string scenario;
   std::string mode;     ///< "fly" or "explore"
@@ -46,6 +110,8 @@ struct RunRecord {
   std::int64_t observable_voxels = 0;
   /// Extra scalar metrics (name, value), written into metrics.json in this order.
   std::vector<std::pair<std::string, double>> extra;
+  /// Set for mode "explore" (the planner-side metrics); absent for "fly".
+  std::optional<ExploreRecord> explore;
 
   /// First time the coverage reached `level`, if it did.
   [[nodiscard]] std::optional<double> timeToCoverage(double level) const;

@@ -1,1 +1,164 @@
-// Being written.
+#include "dep/planners/dep/dep_params.h"
+
+#include <cstdio>
+#include <functional>
+#include <vector>
+
+#include "dep/core/config_error.h"
+
+namespace dep {
+namespace {
+
+std::string text(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof(buf), "%.10g", v);
+  return buf;
+}
+
+// Visits every field once with its key, so reading and writing cannot drift apart.
+struct FieldVisitor {
+  std::function<void(const std::string&, double&)> real;
+  std::function<void(const std::string&, int&)> integer;
+  std::function<void(const std::string&, bool&)> flag;
+  std::function<void(const std::string&, Vec3&)> vec3;
+  std::function<void(const std::string&, OptimizerAlgorithm&)> algorithm;
+};
+
+void visit(DepParams& p, const FieldVisitor& v) {
+  v.real("d_min_m", p.d_min_m);
+  v.real("d_max_m", p.d_max_m);
+  v.integer("n_max", p.n_max);
+  v.real("local_half_xy_m", p.local_half_xy_m);
+  v.integer("max_invalid_draws", p.max_invalid_draws);
+  v.flag("gap_fill", p.gap_fill);
+  v.integer("gain.yaw_bins", p.gain.yaw_bins);
+  v.real("gain.range_m", p.gain.range_m);
+  v.real("gain.weight_normal", p.gain.weight_normal);
+  v.real("gain.weight_frontier", p.gain.weight_frontier);
+  v.real("gain.weight_surface", p.gain.weight_surface);
+  v.real("update_radius_m", p.update_radius_m);
+  v.real("zero_distance_m", p.zero_distance_m);
+  v.real("zero_gain", p.zero_gain);
+  v.real("lambda0", p.lambda0);
+  v.real("lambda_replan", p.lambda_replan);
+  v.real("min_goal_gain", p.min_goal_gain);
+  v.integer("rescore_top", p.rescore_top);
+  v.real("start_radius_m", p.start_radius_m);
+  v.real("motion.corner_tolerance_m", p.motion.corner_tolerance_m);
+  v.integer("termination_iterations", p.termination_iterations);
+  v.flag("refine", p.refine);
+  v.real("optimizer.weight_time", p.optimizer.weight_time);
+  v.real("optimizer.weight_distance", p.optimizer.weight_distance);
+  v.vec3("optimizer.box_half_m", p.optimizer.box_half_m);
+  v.integer("optimizer.max_evaluations", p.optimizer.max_evaluations);
+  v.real("optimizer.min_segment_m", p.optimizer.min_segment_m);
+  v.real("optimizer.distance_cap_m", p.optimizer.distance_cap_m);
+  v.real("optimizer.min_step_m", p.optimizer.min_step_m);
+  v.algorithm("optimizer.algorithm", p.optimizer.algorithm);
+  v.real("threat.horizon_s", p.threat.horizon_s);
+  v.real("threat.step_s", p.threat.step_s);
+  v.real("threat.margin_m", p.threat.margin_m);
+  v.real("evade_radius_m", p.evade_radius_m);
+}
+
+}  // namespace
+
+DepParams DepParams::paper() { return DepParams{}; }
+
+void DepParams::validate(const std::string& prefix) const {
+  const std::string f = prefix.empty() ? "" : prefix + ".";
+  requirePositive(d_min_m, f + "d_min_m");
+  requirePositive(d_max_m, f + "d_max_m");
+  if (d_max_m < d_min_m)
+    throw ConfigError(f + "d_max_m",
+                      "must be >= d_min_m (" + text(d_min_m) + "), got " + text(d_max_m));
+  if (n_max < 1) throw ConfigError(f + "n_max", "must be >= 1, got " + std::to_string(n_max));
+  requirePositive(local_half_xy_m, f + "local_half_xy_m");
+  if (max_invalid_draws < 1)
+    throw ConfigError(f + "max_invalid_draws",
+                      "must be >= 1, got " + std::to_string(max_invalid_draws));
+  gain.validate(f + "gain");
+  requireFinite(update_radius_m, f + "update_radius_m");
+  if (update_radius_m < 0.0) throw ConfigError(f + "update_radius_m", "must be >= 0");
+  requireFinite(zero_distance_m, f + "zero_distance_m");
+  if (zero_distance_m < 0.0 || zero_distance_m > update_radius_m)
+    throw ConfigError(f + "zero_distance_m",
+                      "must be in [0, update_radius_m], got " + text(zero_distance_m));
+  requireFinite(zero_gain, f + "zero_gain");
+  if (zero_gain < 0.0) throw ConfigError(f + "zero_gain", "must be >= 0");
+  for (const auto& [name, value] :
+       {std::pair{"lambda0", lambda0}, {"lambda_replan", lambda_replan}}) {
+    requireFinite(value, f + name);
+    if (!(value > 0.0 && value < 1.0))
+      throw ConfigError(f + name, "must be in (0, 1) (paper Eq. 2), got " + text(value));
+  }
+  requireFinite(min_goal_gain, f + "min_goal_gain");
+  if (min_goal_gain <= 0.0) throw ConfigError(f + "min_goal_gain", "must be > 0");
+  if (rescore_top < 0) throw ConfigError(f + "rescore_top", "must be >= 0");
+  requirePositive(start_radius_m, f + "start_radius_m");
+  motion.validate(f + "motion");
+  if (termination_iterations < 1)
+    throw ConfigError(f + "termination_iterations",
+                      "must be >= 1, got " + std::to_string(termination_iterations));
+  optimizer.validate(f + "optimizer");
+  threat.validate(f + "threat");
+  requirePositive(evade_radius_m, f + "evade_radius_m");
+}
+
+DepParams DepParams::fromParams(const ParamSet& params) {
+  DepParams p;
+  FieldVisitor v;
+  v.real = [&](const std::string& k, double& x) { params.get(k, &x); };
+  v.integer = [&](const std::string& k, int& x) { params.get(k, &x); };
+  v.flag = [&](const std::string& k, bool& x) { params.get(k, &x); };
+  v.vec3 = [&](const std::string& k, Vec3& x) {
+    if (!params.has(k)) return;
+    std::vector<double> list;
+    params.get(k, &list);
+    if (list.size() != 3)
+      throw ConfigError("dep." + k, "expected a list of 3 numbers [x, y, z], got " +
+                                        std::to_string(list.size()) + " values");
+    x = Vec3(list[0], list[1], list[2]);
+  };
+  v.algorithm = [&](const std::string& k, OptimizerAlgorithm& x) {
+    if (!params.has(k)) return;
+    std::string name;
+    params.get(k, &name);
+    const auto a = optimizerAlgorithmFromString(name);
+    if (!a)
+      throw ConfigError(
+          "dep." + k,
+          "expected pattern_search, direct_l, bobyqa, subplex or cobyla, got '" + name + "'");
+    x = *a;
+  };
+  visit(p, v);
+  params.requireAllUsed("dep");
+  p.validate("dep");
+  return p;
+}
+
+ParamSet DepParams::toParams() const {
+  ParamSet out;
+  DepParams copy = *this;
+  FieldVisitor v;
+  v.real = [&](const std::string& k, double& x) { out.set(k, text(x)); };
+  v.integer = [&](const std::string& k, int& x) { out.set(k, std::to_string(x)); };
+  v.flag = [&](const std::string& k, bool& x) { out.set(k, x ? "true" : "false"); };
+  v.vec3 = [&](const std::string& k, Vec3& x) {
+    std::string list = "[";
+    list += text(x.x());
+    list += ", ";
+    list += text(x.y());
+    list += ", ";
+    list += text(x.z());
+    list += "]";
+    out.set(k, list);
+  };
+  v.algorithm = [&](const std::string& k, OptimizerAlgorithm& x) {
+    out.set(k, std::string(toString(x)));
+  };
+  visit(copy, v);
+  return out;
+}
+
+}  // namespace dep

@@ -1,1 +1,741 @@
-// Being written.
+#include "dep/planners/dep/dep_planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "dep/geometry/dda.h"
+#include "dep/geometry/trajectory_time.h"
+#include "dep/map/esdf.h"
+#include "dep/map/occupancy_map.h"
+#include "dep/planning/collision_checker.h"
+#include "dep/planning/obstacle_predictor.h"
+
+namespace dep {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double pointSegmentDistance(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+double distanceToBox(const Vec3& p, const Aabb& box) {
+  const Vec3 d = (box.min - p).cwiseMax(p - box.max).cwiseMax(Vec3::Zero());
+  return d.norm();
+}
+
+}  // namespace
+
+DepPlanner::DepPlanner(const DepParams& params) : params_(params) { params_.validate("dep"); }
+
+DepPlanner::~DepPlanner() = default;
+
+PlannerSpecs DepPlanner::specs() const {
+  PlannerSpecs s;
+  s.uses_esdf = true;
+  s.handles_dynamic_obstacles = true;
+  s.incremental = true;
+  return s;
+}
+
+void DepPlanner::setup(const PlanningContext& context) {
+  if (context.map == nullptr) throw std::invalid_argument("DepPlanner::setup: no map");
+  if (context.collision == nullptr)
+    throw std::invalid_argument("DepPlanner::setup: no collision checker");
+  if (context.rng == nullptr) throw std::invalid_argument("DepPlanner::setup: no rng");
+  clear();
+  context_ = context;
+  gain_ = std::make_unique<GainEvaluator>(*context.map, context.sensor, params_.gain);
+  tight_ = std::make_unique<CollisionChecker>(*context.map, context.robot, CollisionParams{},
+                                              context.esdf);
+  if (context.esdf != nullptr && params_.refine) {
+    optimizer_ =
+        std::make_unique<TrajectoryOptimizer>(*context.collision, *context.esdf, context.robot,
+                                              params_.motion, context.sensor, params_.optimizer);
+  }
+  ready_ = true;
+}
+
+void DepPlanner::clear() {
+  ready_ = false;
+  roadmap_.clear();
+  gain_.reset();
+  optimizer_.reset();
+  tight_.reset();
+  edge_state_.clear();
+  zeroed_.clear();
+  coverage_.clear();
+  last_path_m_.clear();
+  last_unrefined_.clear();
+  last_candidates_.clear();
+  iterations_without_new_nodes_ = 0;
+  stats_ = {};
+}
+
+bool DepPlanner::zeroed(NodeId id) const {
+  return roadmap_.contains(id) && zeroed_[static_cast<std::size_t>(id)] != 0;
+}
+
+void DepPlanner::mapUpdated(const MapUpdate& update) {
+  if (!ready_ || roadmap_.nodeCount() == 0 || update.empty()) return;
+  gain_->markNodesAffectedBy(roadmap_, update);
+  // An edge was free when it was made; only a voxel turning occupied (or back) can change that.
+  // Flag the edges of nodes near every such voxel for a re-check when a search next reaches them.
+  if (update.occupancy_flips.empty()) return;
+  const VoxelLattice& lattice = context_.map->lattice();
+  const Vec3 half = context_.collision->halfExtent_m();
+  const double reach = params_.d_max_m + half.norm() + 0.87 * lattice.resolution();
+  // Flips come in clumps (a surface seen anew); one query per 1 m cell of them is enough.
+  std::vector<VoxelIndex> cells;
+  const double cell_m = 1.0;
+  for (const VoxelIndex& v : update.occupancy_flips) {
+    const Vec3 c = lattice.center(v);
+    const VoxelIndex cell((c / cell_m).array().floor().cast<int>());
+    if (std::find(cells.begin(), cells.end(), cell) == cells.end()) cells.push_back(cell);
+  }
+  for (const VoxelIndex& cell : cells) {
+    const Vec3 centre = (cell.cast<double>().array() + 0.5).matrix() * cell_m;
+    for (const Neighbor& n : roadmap_.index().radius(centre, reach + 0.87 * cell_m)) {
+      for (EdgeState& s : edge_state_[static_cast<std::size_t>(n.id)]) s = EdgeState::kDirty;
+    }
+  }
+}
+
+// --- Roadmap construction (Alg. 1-2) ---
+
+int DepPlanner::grow(const Vec3& robot_m, const TerminationCondition& stop,
+                     std::vector<NodeId>& added) {
+  const Aabb& bounds = context_.map->bounds();
+  const double h = params_.local_half_xy_m;
+  Aabb local{Vec3(robot_m.x() - h, robot_m.y() - h, bounds.min.z()),
+             Vec3(robot_m.x() + h, robot_m.y() + h, bounds.max.z())};
+  local = local.intersection(bounds);
+  int n = 0;
+  if (!local.empty()) n += sampleStage(local, stop, added);
+  n += sampleStage(bounds, stop, added);
+  if (params_.gap_fill && !stop()) n += gapFill(local, added);
+  return n;
+}
+
+int DepPlanner::gapFill(const Aabb& local, std::vector<NodeId>& added) {
+  // Saturation by consecutive failures leaves holes where a small region was revealed next to a
+  // large, already saturated one (a doorway seen late, a corridor corner): a uniform draw rarely
+  // lands there. Here every free voxel where the robot box fits gets a node within d_min, so the
+  // roadmap covers all known free space. Each voxel is settled once ("covered" is permanent,
+  // since nodes are never removed); voxels where the box did not fit are retried only inside the
+  // local region, where the map is changing.
+  const OccupancyMap& map = *context_.map;
+  const VoxelBlockRange& grid = map.range();
+  if (coverage_.size() != static_cast<std::size_t>(grid.count()))
+    coverage_.assign(static_cast<std::size_t>(grid.count()), kUncovered);
+  const VoxelBlockRange local_range =
+      VoxelBlockRange::covering(map.lattice(), local.intersection(map.gridBox()));
+  const std::uint8_t* states = map.stateData();
+  const double res = map.resolution();
+  Rng& rng = *context_.rng;
+  int count = 0;
+  for (std::int64_t k = 0; k < grid.count(); ++k) {
+    std::uint8_t& c = coverage_[static_cast<std::size_t>(k)];
+    if (c == kCovered || states[k] != static_cast<std::uint8_t>(VoxelState::kFree)) continue;
+    const VoxelIndex v = grid.fromLinear(k);
+    if (c == kNoFit && !local_range.contains(v)) continue;
+    const Vec3 centre = map.lattice().center(v);
+    const auto nn = roadmap_.index().nearest(centre);
+    if (nn && nn->distance_m < params_.d_min_m) {
+      c = kCovered;
+      continue;
+    }
+    Vec3 p =
+        centre + Vec3(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)) * res;
+    if (!context_.map->bounds().contains(p) || !tight_->isFree(p)) {
+      c = kNoFit;
+      continue;
+    }
+    p = retract(p);
+    const auto near = roadmap_.index().nearest(p);
+    if (near && near->distance_m < params_.d_min_m) {
+      c = kNoFit;  // retracted next to a node; the voxel is retried while it is local
+      continue;
+    }
+    const NodeId id = roadmap_.addNode(p);
+    edge_state_.emplace_back();
+    zeroed_.push_back(0);
+    added.push_back(id);
+    c = kCovered;
+    ++count;
+  }
+  return count;
+}
+
+int DepPlanner::sampleStage(const Aabb& region, const TerminationCondition& stop,
+                            std::vector<NodeId>& added) {
+  // Uniform samples in known free space: draw a free voxel of the region uniformly, then a point
+  // uniformly inside it. This is the distribution of the paper's "random sample in the region,
+  // redrawn until valid", without its endless redraw loop when the region has no free space.
+  const OccupancyMap& map = *context_.map;
+  const VoxelBlockRange range =
+      VoxelBlockRange::covering(map.lattice(), region.intersection(map.gridBox()));
+  std::vector<std::int64_t> free_voxels;
+  const VoxelBlockRange& grid = map.range();
+  const std::uint8_t* states = map.stateData();
+  for (int z = range.min.z(); z < range.min.z() + range.dims.z(); ++z) {
+    for (int y = range.min.y(); y < range.min.y() + range.dims.y(); ++y) {
+      const VoxelIndex row(range.min.x(), y, z);
+      if (!grid.contains(row)) continue;
+      const std::int64_t base = grid.linear(row);
+      for (int x = 0; x < range.dims.x(); ++x) {
+        if (states[base + x] == static_cast<std::uint8_t>(VoxelState::kFree))
+          free_voxels.push_back(base + x);
+      }
+    }
+  }
+  if (free_voxels.empty()) return 0;
+  Rng& rng = *context_.rng;
+  const double res = map.resolution();
+  int failures = 0;
+  int invalid = 0;
+  int count = 0;
+  while (failures <= params_.n_max && !stop()) {
+    const std::int64_t k = free_voxels[rng.uniformIndex(free_voxels.size())];
+    const Vec3 corner = map.lattice().center(grid.fromLinear(k)) - Vec3::Constant(0.5 * res);
+    Vec3 p = corner + Vec3(rng.uniform(), rng.uniform(), rng.uniform()) * res;
+    if (!region.contains(p) || !tight_->isFree(p)) {
+      if (++invalid > params_.max_invalid_draws) break;
+      continue;
+    }
+    p = retract(p);
+    const auto nn = roadmap_.index().nearest(p);
+    if (nn && nn->distance_m < params_.d_min_m) {
+      ++failures;
+      continue;
+    }
+    const NodeId id = roadmap_.addNode(p);
+    edge_state_.emplace_back();
+    zeroed_.push_back(0);
+    added.push_back(id);
+    failures = 0;
+    ++count;
+  }
+  return count;
+}
+
+Vec3 DepPlanner::retract(const Vec3& p) const {
+  // A sample whose margin-inflated box is not free is pushed up the ESDF gradient (away from the
+  // nearest obstacle) in small steps; samples in doorways and corridors end up near their middle,
+  // where the margin fits. Kept where it was if no step helps.
+  if (context_.collision->isFree(p) || context_.esdf == nullptr) return p;
+  const double step = 0.5 * context_.map->resolution();
+  Vec3 q = p;
+  for (int i = 0; i < 4; ++i) {
+    Vec3 g;
+    (void)context_.esdf->distanceAndGradient(q, g);
+    if (!(g.squaredNorm() > 1e-12)) break;
+    q += step * g.normalized();
+    if (!context_.map->bounds().contains(q) || !tight_->isFree(q)) break;
+    if (context_.collision->isFree(q)) return q;
+  }
+  return p;
+}
+
+DepPlanner::EdgeState DepPlanner::checkEdge(const Vec3& a, const Vec3& b) const {
+  if (context_.collision->segmentFree(a, b)) return EdgeState::kFree;
+  return tight_->segmentFree(a, b) ? EdgeState::kTight : EdgeState::kBlocked;
+}
+
+bool DepPlanner::sensorCondition(const Vec3& a, const Vec3& b) const {
+  // Each end must be inside the other's view once the robot faces along the edge: within range,
+  // and within half the vertical FoV in elevation (yaw follows the edge, so azimuth is free).
+  const Vec3 d = b - a;
+  if (d.norm() > context_.sensor.range_m) return false;
+  const double horizontal = std::hypot(d.x(), d.y());
+  const double tan_half_v = std::tan(0.5 * context_.sensor.vfov_deg * std::numbers::pi / 180.0);
+  return std::abs(d.z()) <= tan_half_v * horizontal;
+}
+
+int DepPlanner::connect(const std::vector<NodeId>& added) {
+  int edges = 0;
+  for (NodeId id : added) {
+    const Vec3 p = roadmap_.node(id).position_m;
+    for (const Neighbor& nb : roadmap_.index().radius(p, params_.d_max_m)) {
+      if (nb.id == id || roadmap_.hasEdge(id, nb.id)) continue;
+      const Vec3 q = roadmap_.node(nb.id).position_m;
+      if (!sensorCondition(p, q)) continue;
+      const EdgeState state = checkEdge(p, q);
+      if (state == EdgeState::kBlocked) continue;
+      roadmap_.addEdge(id, nb.id);
+      edge_state_[static_cast<std::size_t>(id)].push_back(state);
+      edge_state_[static_cast<std::size_t>(nb.id)].push_back(state);
+      ++edges;
+    }
+  }
+  return edges;
+}
+
+bool DepPlanner::edgeUsable(NodeId from, NodeId to, bool tight) {
+  const auto& edges = roadmap_.neighbours(from);
+  auto& states = edge_state_[static_cast<std::size_t>(from)];
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    if (edges[i].to != to) continue;
+    if (states[i] == EdgeState::kDirty) {
+      ++stats_.edges_rechecked;
+      states[i] = checkEdge(roadmap_.node(from).position_m, roadmap_.node(to).position_m);
+    }
+    return states[i] == EdgeState::kFree || (tight && states[i] == EdgeState::kTight);
+  }
+  return false;
+}
+
+bool DepPlanner::startSegmentFree(const Vec3& robot_m, const Vec3& node_m, bool tight) const {
+  const CollisionChecker& checker = tight ? *tight_ : *context_.collision;
+  if (checker.segmentFree(robot_m, node_m)) return true;
+  // The robot's own footprint may include voxels the camera has never seen (straight above or
+  // below it); the robot being there proves them free. Trust the first kTrust metres (its own
+  // surroundings) if no voxel on that part of the centre line is occupied, and require the
+  // box to be free along the rest.
+  constexpr double kTrust = 0.3;
+  const double len = (node_m - robot_m).norm();
+  const Vec3 mid = len > kTrust ? Vec3(robot_m + (node_m - robot_m) * (kTrust / len)) : node_m;
+  if (len > kTrust && !checker.segmentFree(mid, node_m)) return false;
+  if (!checker.isFree(node_m)) return false;
+  bool clear = true;
+  traverseSegment(context_.map->lattice(), robot_m, mid, [&](const VoxelIndex& v) {
+    clear = context_.map->state(v) != VoxelState::kOccupied;
+    return clear;
+  });
+  return clear;
+}
+
+std::vector<SearchSource> DepPlanner::sources(const Vec3& robot_m, double now_s, bool tight) const {
+  std::vector<SearchSource> out;
+  const ObstaclePredictor* obstacles = context_.obstacles;
+  const double v = context_.robot.max_speed_mps;
+  for (double radius = params_.start_radius_m;
+       out.empty() && radius <= 4.0 * params_.start_radius_m; radius *= 2.0) {
+    for (const Neighbor& nb : roadmap_.index().radius(robot_m, radius)) {
+      const Vec3 q = roadmap_.node(nb.id).position_m;
+      if (!startSegmentFree(robot_m, q, tight)) continue;
+      if (obstacles != nullptr && !obstacles->obstacles().empty() &&
+          segmentThreatened(*obstacles, robot_m, q, now_s, now_s + nb.distance_m / v, now_s,
+                            context_.collision->halfExtent_m(), params_.threat))
+        continue;
+      out.push_back({nb.id, nb.distance_m});
+    }
+  }
+  if (!out.empty() || !tight) return out;
+  // Last resort: the map around the robot has closed in (its own footprint now reads occupied
+  // or unknown, e.g. after a refined view of a wall it hovers next to). It is physically there,
+  // so let it leave along a centre line that crosses no occupied voxel to a node within d_max.
+  for (const Neighbor& nb : roadmap_.index().radius(robot_m, params_.d_max_m)) {
+    const Vec3 q = roadmap_.node(nb.id).position_m;
+    if (!tight_->isFree(q)) continue;
+    bool clear = true;
+    traverseSegment(context_.map->lattice(), robot_m, q, [&](const VoxelIndex& v) {
+      clear = context_.map->state(v) != VoxelState::kOccupied;
+      return clear;
+    });
+    if (clear) out.push_back({nb.id, nb.distance_m});
+  }
+  return out;
+}
+
+ShortestPathTree DepPlanner::search(const PlanningRequest& request, bool tight) {
+  const Vec3 robot = request.current.position_m;
+  const std::vector<SearchSource> src = sources(robot, request.time_s, tight);
+  if (src.empty()) return {};
+  const ObstaclePredictor* obstacles = context_.obstacles;
+  const bool dynamic = obstacles != nullptr && !obstacles->obstacles().empty();
+  const double v = context_.robot.max_speed_mps;
+  const double now = request.time_s;
+  const Vec3 half = context_.collision->halfExtent_m();
+  return dijkstraFrom(roadmap_, src,
+                      [&](NodeId from, NodeId to, double length_m, double from_distance_m) {
+                        if (!edgeUsable(from, to, tight)) return false;
+                        if (!dynamic) return true;
+                        const double t0 = now + from_distance_m / v;
+                        return !segmentThreatened(*obstacles, roadmap_.node(from).position_m,
+                                                  roadmap_.node(to).position_m, t0,
+                                                  t0 + length_m / v, now, half, params_.threat);
+                      });
+}
+
+// --- Gains (Eq. 1) and the update rule ---
+
+void DepPlanner::evaluate(NodeId id, double now_s) {
+  gain_->evaluateNode(roadmap_, id, now_s);
+  ++stats_.evaluated;
+}
+
+double DepPlanner::distanceToLastPath(const Vec3& p) const {
+  if (last_path_m_.empty()) return kInf;
+  if (last_path_m_.size() == 1) return (p - last_path_m_.front()).norm();
+  double best = kInf;
+  for (std::size_t i = 0; i + 1 < last_path_m_.size(); ++i)
+    best = std::min(best, pointSegmentDistance(p, last_path_m_[i], last_path_m_[i + 1]));
+  return best;
+}
+
+void DepPlanner::updateGains(const ShortestPathTree& tree, double now_s,
+                             const TerminationCondition& stop) {
+  // 1. New (never evaluated) reachable nodes are evaluated. 2. The paper's rule on S_n, the
+  // flagged nodes near the last trajectory: zero those very close to it or with a low gain,
+  // re-evaluate the rest. 3. Every other flagged node (the map changed inside its view, e.g.
+  // seen from afar) is re-evaluated lazily, best stored gain first, until no stale node could
+  // still be a goal candidate: gains only fall as space gets known, so a stale gain is an upper
+  // bound and the candidate set (Eq. 2) comes out as if every gain were fresh.
+  std::vector<NodeId> stale;
+  double max_fresh = 0.0;
+  for (const RoadmapNode& node : roadmap_.nodes()) {
+    const NodeId id = node.id;
+    if (zeroed_[static_cast<std::size_t>(id)] || !tree.reachable(id)) continue;
+    if (!node.evaluated) {
+      evaluate(id, now_s);
+    } else if (node.needs_update) {
+      const double d = distanceToLastPath(node.position_m);
+      if (d <= params_.update_radius_m) {
+        if (d < params_.zero_distance_m || node.gain < params_.zero_gain) {
+          roadmap_.setGain(id, std::vector<double>(static_cast<std::size_t>(gain_->yawBins()), 0.0),
+                           0.0, now_s);
+          zeroed_[static_cast<std::size_t>(id)] = 1;
+          ++stats_.zeroed;
+          continue;
+        }
+        evaluate(id, now_s);
+      } else {
+        stale.push_back(id);
+        continue;
+      }
+    }
+    max_fresh = std::max(max_fresh, roadmap_.node(id).gain);
+  }
+  std::stable_sort(stale.begin(), stale.end(), [&](NodeId a, NodeId b) {
+    return roadmap_.node(a).gain > roadmap_.node(b).gain;
+  });
+  for (NodeId id : stale) {
+    const double bound = roadmap_.node(id).gain;
+    if (bound < params_.min_goal_gain || bound < params_.lambda0 * max_fresh) break;
+    if (stop()) break;
+    evaluate(id, now_s);
+    max_fresh = std::max(max_fresh, roadmap_.node(id).gain);
+  }
+}
+
+// --- Trajectory generation (Eq. 2-3) ---
+
+DepPlanner::Candidate DepPlanner::makeCandidate(const ShortestPathTree& tree, NodeId goal,
+                                                const Pose& current) const {
+  Candidate c;
+  c.goal = goal;
+  c.nodes = tree.pathTo(goal);
+  c.waypoints.push_back(current);
+  for (NodeId id : c.nodes) {
+    const Vec3 p = roadmap_.node(id).position_m;
+    if ((p - c.waypoints.back().position_m).norm() < 1e-6) continue;
+    c.waypoints.push_back({p, 0.0});
+  }
+  // Intermediate waypoints face along the next segment (the camera watches the way ahead for
+  // moving obstacles); the goal takes its best yaw bin.
+  for (std::size_t i = 1; i + 1 < c.waypoints.size(); ++i) {
+    const Vec3 d = c.waypoints[i + 1].position_m - c.waypoints[i].position_m;
+    c.waypoints[i].yaw_rad =
+        std::hypot(d.x(), d.y()) > 1e-6 ? std::atan2(d.y(), d.x()) : c.waypoints[i - 1].yaw_rad;
+  }
+  const RoadmapNode& g = roadmap_.node(goal);
+  const YawGain best = bestYawBin(g.yaw_gains);
+  if (c.waypoints.size() == 1) c.waypoints.push_back({g.position_m, best.yaw_rad});
+  c.waypoints.back().yaw_rad = best.yaw_rad;
+  // Path gain: each node's gain interpolated at the yaw it is passed with.
+  std::size_t w = 1;
+  for (NodeId id : c.nodes) {
+    const RoadmapNode& n = roadmap_.node(id);
+    while (w + 1 < c.waypoints.size() && (c.waypoints[w].position_m - n.position_m).norm() > 1e-6)
+      ++w;
+    c.gain += id == goal ? best.gain : gainAtYaw(n, c.waypoints[w].yaw_rad);
+  }
+  const std::vector<Pose> rest(c.waypoints.begin() + 1, c.waypoints.end());
+  c.time_s = estimateTrajectoryTime_s(current, rest, context_.robot, params_.motion);
+  c.score = c.gain / std::max(c.time_s, 1e-3);
+  return c;
+}
+
+bool DepPlanner::threatened(const std::vector<Pose>& waypoints,
+                            const PlanningRequest& request) const {
+  MotionState start;
+  start.position_m = request.current.position_m;
+  start.velocity_mps = request.velocity_mps;
+  start.yaw_rad = request.current.yaw_rad;
+  const std::vector<Pose> rest(waypoints.begin() + 1, waypoints.end());
+  const TrajectoryProfile profile =
+      TrajectoryProfile::fromWaypoints(context_.robot, params_.motion, start, rest);
+  // The vehicle flies the blended profile, not the polyline: in flight it first runs on along
+  // its current direction (the lead-in), which no segment check covered. Sample it (at most
+  // 5 cm apart) against the bare robot box, skipping the robot's own surroundings.
+  const double dt = 0.05 / context_.robot.max_speed_mps;
+  for (double t = 0.0; t <= profile.duration_s() + dt; t += dt) {
+    const Vec3 p = profile.sample(t).position_m;
+    if ((p - start.position_m).norm() < 0.3) continue;
+    if (!tight_->isFree(p)) {
+      context_.log.debug("dep: profile sample not free at t=" + std::to_string(t) + " (" +
+                         std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " +
+                         std::to_string(p.z()) + "), " + std::to_string(rest.size()) +
+                         " waypoints, first (" + std::to_string(rest.front().position_m.x()) +
+                         ", " + std::to_string(rest.front().position_m.y()) + ", " +
+                         std::to_string(rest.front().position_m.z()) + ") from (" +
+                         std::to_string(start.position_m.x()) + ", " +
+                         std::to_string(start.position_m.y()) + ", " +
+                         std::to_string(start.position_m.z()) + ")");
+      return true;
+    }
+  }
+  const ObstaclePredictor* obstacles = context_.obstacles;
+  if (obstacles == nullptr || obstacles->obstacles().empty()) return false;
+  const double now = request.time_s;
+  const Threat t = findThreat(
+      *obstacles, [&](double time_s) { return profile.sample(time_s - now).position_m; }, now,
+      context_.collision->halfExtent_m(), params_.threat);
+  return t.threatened;
+}
+
+PlanningResult DepPlanner::finish(const PlanningRequest& request, Candidate best) {
+  PlanningResult r;
+  r.status = PlanningStatus::kTrajectory;
+  last_unrefined_ = best.waypoints;
+  std::vector<Pose> path = best.waypoints;
+  stats_.refined = false;
+  // The refinement assumes a start at rest; in flight (a replan) the unrefined path is flown.
+  if (optimizer_ && !request.replan && path.size() >= 3) {
+    OptimizationResult opt = optimizer_->optimize(path);
+    r.stats.emplace_back("opt_time_ratio", opt.time_ratio);
+    r.stats.emplace_back("opt_length_ratio", opt.length_ratio);
+    r.stats.emplace_back("opt_distance_ratio", opt.distance_ratio);
+    r.stats.emplace_back("opt_evaluations", opt.evaluations);
+    if (opt.improved && !threatened(opt.waypoints, request)) {
+      path = std::move(opt.waypoints);
+      stats_.refined = true;
+    }
+  }
+  r.trajectory.waypoints = path;
+  const std::vector<Pose> rest(path.begin() + 1, path.end());
+  r.trajectory.expected_time_s =
+      estimateTrajectoryTime_s(path.front(), rest, context_.robot, params_.motion);
+  r.trajectory.score = best.score;
+  last_path_m_.clear();
+  for (const Pose& p : path) last_path_m_.push_back(p.position_m);
+  r.stats.emplace_back("new_nodes", stats_.new_nodes);
+  r.stats.emplace_back("nodes", static_cast<double>(roadmap_.nodeCount()));
+  r.stats.emplace_back("gain_evaluations", stats_.evaluated);
+  r.stats.emplace_back("candidates", stats_.candidates);
+  r.stats.emplace_back("path_gain", best.gain);
+  r.stats.emplace_back("tight_search", stats_.tight ? 1.0 : 0.0);
+  return r;
+}
+
+PlanningResult DepPlanner::plan(const PlanningRequest& request, const TerminationCondition& stop) {
+  if (!ready_) throw std::logic_error("DepPlanner::plan before setup()");
+  stats_ = {};
+  if (request.replan) return replan(request);
+  PlanningResult r;
+  if (!context_.map->bounds().contains(request.current.position_m)) {
+    r.status = PlanningStatus::kInvalidStart;
+    r.message = "the robot is outside the exploration bounds";
+    return r;
+  }
+  // 1. Roadmap.
+  std::vector<NodeId> added;
+  stats_.new_nodes = grow(request.current.position_m, stop, added);
+  stats_.new_edges = connect(added);
+  iterations_without_new_nodes_ = added.empty() ? iterations_without_new_nodes_ + 1 : 0;
+  if (stop()) {
+    r.status = PlanningStatus::kTimeout;
+    r.message = "stopped while sampling";
+    return r;
+  }
+  // 2. One search from the robot serves every candidate; 3. gains of the reachable nodes. If
+  // nothing worth a trip is reachable with the safety margin, search again with the bare robot
+  // box (a narrow door the margin closes), rather than give up on what lies behind it.
+  const auto reachableMaxGain = [&](const ShortestPathTree& t) {
+    double best = 0.0;
+    for (const RoadmapNode& n : roadmap_.nodes()) {
+      if (t.reachable(n.id) && !zeroed_[static_cast<std::size_t>(n.id)])
+        best = std::max(best, n.gain);
+    }
+    return best;
+  };
+  ShortestPathTree tree = search(request, false);
+  double max_gain = 0.0;
+  if (tree.size() != 0) {
+    updateGains(tree, request.time_s, stop);
+    max_gain = reachableMaxGain(tree);
+  }
+  if (max_gain < params_.min_goal_gain) {
+    ShortestPathTree tight = search(request, true);
+    if (tight.size() != 0) {
+      updateGains(tight, request.time_s, stop);
+      const double tight_gain = reachableMaxGain(tight);
+      if (tight_gain > max_gain || tree.size() == 0) {
+        tree = std::move(tight);
+        max_gain = tight_gain;
+        stats_.tight = true;
+      }
+    }
+  }
+  if (tree.size() == 0) {
+    r.status =
+        roadmap_.nodeCount() == 0 ? PlanningStatus::kNoProgress : PlanningStatus::kNoSafePath;
+    r.message = "no roadmap node can be reached from the robot";
+    return r;
+  }
+  for (const RoadmapNode& n : roadmap_.nodes()) stats_.reachable += tree.reachable(n.id) ? 1 : 0;
+  stats_.max_gain = max_gain;
+  if (max_gain < params_.min_goal_gain) {
+    r.status = PlanningStatus::kComplete;
+    r.message = "no reachable node has a gain of at least min_goal_gain";
+    return r;
+  }
+  if (iterations_without_new_nodes_ >= params_.termination_iterations) {
+    r.status = PlanningStatus::kComplete;
+    r.message =
+        "no new roadmap node for " + std::to_string(iterations_without_new_nodes_) + " iterations";
+    return r;
+  }
+  // 4. Candidates (Eq. 2) and their scores (Eq. 3).
+  const double threshold = std::max(params_.lambda0 * max_gain, params_.min_goal_gain);
+  std::vector<Candidate> candidates;
+  last_candidates_.clear();
+  for (const RoadmapNode& n : roadmap_.nodes()) {
+    if (!tree.reachable(n.id) || zeroed_[static_cast<std::size_t>(n.id)] || n.gain < threshold)
+      continue;
+    last_candidates_.push_back(n.id);
+    candidates.push_back(makeCandidate(tree, n.id, request.current));
+  }
+  stats_.candidates = static_cast<int>(candidates.size());
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+  // Intermediate nodes may carry stale gains; refresh those of the best few paths and re-score.
+  const std::size_t top =
+      std::min<std::size_t>(candidates.size(), static_cast<std::size_t>(params_.rescore_top));
+  bool refreshed = false;
+  for (std::size_t i = 0; i < top; ++i) {
+    for (NodeId id : candidates[i].nodes) {
+      const RoadmapNode& n = roadmap_.node(id);
+      if (n.needs_update && !zeroed_[static_cast<std::size_t>(id)]) {
+        evaluate(id, request.time_s);
+        refreshed = true;
+      }
+    }
+  }
+  if (refreshed) {
+    for (std::size_t i = 0; i < top; ++i)
+      candidates[i] = makeCandidate(tree, candidates[i].goal, request.current);
+    std::stable_sort(candidates.begin(), candidates.end(),
+                     [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+  }
+  for (Candidate& c : candidates) {
+    if (c.gain <= 0.0) continue;
+    if (threatened(c.waypoints, request)) continue;
+    return finish(request, std::move(c));
+  }
+  if (context_.obstacles != nullptr && !context_.obstacles->obstacles().empty())
+    return evade(request, tree);
+  r.status = PlanningStatus::kComplete;
+  r.message = "no candidate path has a positive gain";
+  return r;
+}
+
+// --- Replanning around moving obstacles ---
+
+PlanningResult DepPlanner::replan(const PlanningRequest& request) {
+  // No sampling and no gain update: the existing roadmap and gains, a stricter lambda (fewer
+  // candidates), and every path checked against the predicted obstacle motion.
+  ShortestPathTree tree = search(request, false);
+  if (tree.size() == 0) tree = search(request, true);
+  PlanningResult r;
+  if (tree.size() == 0) {
+    r.status = PlanningStatus::kNoSafePath;
+    r.message = "no roadmap node can be reached safely from the robot";
+    return r;
+  }
+  double max_gain = 0.0;
+  for (const RoadmapNode& n : roadmap_.nodes()) {
+    if (tree.reachable(n.id) && !zeroed_[static_cast<std::size_t>(n.id)])
+      max_gain = std::max(max_gain, n.gain);
+  }
+  std::vector<Candidate> candidates;
+  if (max_gain >= params_.min_goal_gain) {
+    const double threshold = std::max(params_.lambda_replan * max_gain, params_.min_goal_gain);
+    for (const RoadmapNode& n : roadmap_.nodes()) {
+      if (!tree.reachable(n.id) || zeroed_[static_cast<std::size_t>(n.id)] || n.gain < threshold)
+        continue;
+      candidates.push_back(makeCandidate(tree, n.id, request.current));
+    }
+  }
+  stats_.candidates = static_cast<int>(candidates.size());
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+  for (Candidate& c : candidates) {
+    if (threatened(c.waypoints, request)) continue;
+    return finish(request, std::move(c));
+  }
+  return evade(request, tree);
+}
+
+PlanningResult DepPlanner::evade(const PlanningRequest& request, const ShortestPathTree& tree) {
+  // No goal is safe: go to the nearby node that stays farthest from every predicted obstacle
+  // over the horizon, if its path is safe. Staying put is judged by the caller.
+  const ObstaclePredictor* obstacles = context_.obstacles;
+  PlanningResult r;
+  r.status = PlanningStatus::kNoSafePath;
+  r.message = "no safe path to a goal or away from the moving obstacles";
+  if (obstacles == nullptr) return r;
+  struct Option {
+    NodeId id;
+    double clearance;
+  };
+  std::vector<Option> options;
+  const double now = request.time_s;
+  const double horizon = params_.threat.horizon_s;
+  for (const RoadmapNode& n : roadmap_.nodes()) {
+    const double d = tree.distance_m(n.id);
+    if (!(d <= params_.evade_radius_m)) continue;
+    double clearance = kInf;
+    for (const TrackedObstacle& o : obstacles->obstacles()) {
+      for (double t = now; t <= now + horizon + 1e-9; t += params_.threat.step_s * 5.0)
+        clearance = std::min(clearance, distanceToBox(n.position_m, obstacles->predictBox(o, t)));
+    }
+    options.push_back({n.id, clearance});
+  }
+  std::stable_sort(options.begin(), options.end(),
+                   [](const Option& a, const Option& b) { return a.clearance > b.clearance; });
+  for (const Option& o : options) {
+    Candidate c = makeCandidate(tree, o.id, request.current);
+    if (threatened(c.waypoints, request)) continue;
+    PlanningRequest no_refine = request;
+    no_refine.replan = true;
+    PlanningResult out = finish(no_refine, std::move(c));
+    out.message = "evading moving obstacles";
+    out.stats.emplace_back("evade", 1.0);
+    return out;
+  }
+  return r;
+}
+
+void DepPlanner::plannerData(PlannerData& data) const {
+  data = {};
+  for (const RoadmapNode& n : roadmap_.nodes()) data.nodes.push_back({n.position_m, n.gain});
+  for (const RoadmapNode& n : roadmap_.nodes()) {
+    for (const RoadmapEdge& e : roadmap_.neighbours(n.id)) {
+      if (n.id < e.to)
+        data.edges.emplace_back(static_cast<std::size_t>(n.id), static_cast<std::size_t>(e.to));
+    }
+  }
+  for (NodeId id : last_candidates_) data.candidates.push_back(static_cast<std::size_t>(id));
+  for (const Vec3& p : last_path_m_) data.last_path.push_back({p, 0.0});
+  data.last_unrefined_path = last_unrefined_;
+}
+
+}  // namespace dep

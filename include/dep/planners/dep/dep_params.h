@@ -1,0 +1,83 @@
+#pragma once
+/// @file Parameters of the Dynamic Exploration Planner (paper Table I, plus the values the paper
+/// leaves open; docs/dep-planner.md says why each was chosen).
+
+#include <string>
+
+#include "dep/geometry/trajectory_time.h"
+#include "dep/planning/gain_evaluator.h"
+#include "dep/planning/obstacle_predictor.h"
+#include "dep/planning/param_set.h"
+#include "dep/planning/trajectory_optimizer.h"
+
+namespace dep {
+
+/// Every setting of DepPlanner. Defaults are the paper's values (Table I) where it gives one.
+struct DepParams {
+  // --- Incremental roadmap (Alg. 1-2) ---
+  double d_min_m = 0.8;  ///< minimum distance between nodes [m], default 0.8 (Table I)
+  double d_max_m = 1.5;  ///< maximum edge length [m], default 1.5 (Table I)
+  int n_max = 50;        ///< consecutive too-close samples that mean "saturated", default 50
+  /// Half side of the local sampling region around the robot in x and y [m], default 4.0 (the
+  /// sensor range: the region the last frames can have revealed); z spans the bounds.
+  double local_half_xy_m = 4.0;
+  /// Draws that land on a robot box that is not free, per stage, before the stage gives up,
+  /// default 2000. Samples are drawn from known-free voxels, so these are rare; the cap only
+  /// guarantees termination (the reference code loops forever when no valid point exists).
+  int max_invalid_draws = 2000;
+  /// After sampling, give every known-free voxel where the robot box fits a node within d_min_m
+  /// (docs/dep-planner.md: saturation alone leaves late-revealed doorways without nodes), default
+  /// on. Not in the paper.
+  bool gap_fill = true;
+
+  // --- Node gain (Eq. 1) and the update rule ---
+  GainParams gain;  ///< yaw bins 32, gain range 3.0 m (< 4 m sensor range), weights [1, 2, 4]
+  /// S_n: nodes within this distance of the last trajectory are re-evaluated [m], default 2.0.
+  double update_radius_m = 2.0;
+  /// Nodes of S_n closer than this to the last trajectory are set to zero without evaluation
+  /// [m], default 0.5 (the reference code's value).
+  double zero_distance_m = 0.5;
+  /// Nodes of S_n whose gain is below this are set to zero without evaluation, default 10
+  /// (weighted voxels: about one 0.2 m voxel in 50 of a node's view).
+  double zero_gain = 10.0;
+
+  // --- Trajectory generation (Eq. 2-3) ---
+  double lambda0 = 0.5;        ///< goal candidates: Gain >= lambda * Gain_max, default 0.5
+  double lambda_replan = 0.8;  ///< lambda when replanning around moving obstacles, default 0.8
+  /// Nodes with a gain below this are never goals; when no reachable node reaches it the
+  /// exploration is complete. Default 60 weighted voxels (~ 15 surface-unknown voxels).
+  double min_goal_gain = 60.0;
+  /// Candidate paths whose intermediate nodes have stale gains are re-scored after refreshing
+  /// them; this many of the best-scoring paths are refreshed, default 3.
+  int rescore_top = 3;
+  /// Nodes within this distance of the robot may serve as the path's first node [m], default
+  /// 2.0 (the current position is joined to them by a collision-checked segment).
+  double start_radius_m = 2.0;
+  MotionModelParams motion;  ///< must match the vehicle's (default corner tolerance 0.05 m)
+
+  // --- Termination ---
+  /// Complete after this many consecutive iterations without a new node, default 10.
+  int termination_iterations = 10;
+
+  // --- ESDF-based refinement (Eq. 4-5) ---
+  bool refine = true;                   ///< run the refinement, default on
+  TrajectoryOptimizerParams optimizer;  ///< w_t = w_d = 0.5, box 0.5 m, evaluation budget
+
+  // --- Moving obstacles ---
+  /// How far ahead and with what clearance paths are checked against tracked obstacles.
+  ThreatParams threat;
+  /// When no goal can be reached safely, flee to a node within this path distance [m], default 4.
+  double evade_radius_m = 4.0;
+
+  /// The paper's Table I values (identical to the defaults).
+  static DepParams paper();
+  /// Throws ConfigError naming the field (prefixed by `prefix`).
+  void validate(const std::string& prefix = "dep") const;
+  /// Defaults overridden by `params` (keys without the "dep." prefix, e.g. "gain.range_m");
+  /// validated. Throws ConfigError for a bad value or an unknown key.
+  static DepParams fromParams(const ParamSet& params);
+  /// Every field as text, keys as fromParams() reads them.
+  [[nodiscard]] ParamSet toParams() const;
+};
+
+}  // namespace dep

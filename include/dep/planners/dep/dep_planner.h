@@ -1,0 +1,125 @@
+#pragma once
+/// @file The Dynamic Exploration Planner (Xu, Deng & Shimada, RA-L 2021): incremental PRM,
+/// weighted per-yaw information gain, gain-rate trajectory selection, ESDF-based refinement and
+/// fast replanning through the roadmap around moving obstacles.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dep/planners/dep/dep_params.h"
+#include "dep/planning/collision_checker.h"
+#include "dep/planning/exploration_planner.h"
+#include "dep/planning/gain_evaluator.h"
+#include "dep/planning/graph_search.h"
+#include "dep/planning/roadmap.h"
+#include "dep/planning/trajectory_optimizer.h"
+
+namespace dep {
+
+/// Figures of the last plan() call, for tests, metrics and docs.
+struct DepIterationStats {
+  int new_nodes = 0;        ///< nodes added by sampling
+  int new_edges = 0;        ///< edges added by connection
+  int evaluated = 0;        ///< gain evaluations run
+  int zeroed = 0;           ///< nodes set to zero by the update rule
+  int candidates = 0;       ///< goal candidates (Eq. 2)
+  int reachable = 0;        ///< nodes reachable from the robot
+  int edges_rechecked = 0;  ///< edges re-checked against the map during the search
+  double max_gain = 0.0;    ///< the largest reachable gain
+  bool refined = false;     ///< the ESDF refinement ran and improved the path
+  bool tight = false;       ///< the path needs the bare robot box (no safety margin) somewhere
+};
+
+/// DEP behind the ExplorationPlanner interface. One plan() call is one iteration of the paper's
+/// loop (Fig. 2): grow the roadmap (local then global sampling until saturated, Alg. 1; connect
+/// new nodes, Alg. 2), update gains (Eq. 1 and the update rule), pick the trajectory with the
+/// highest gain rate (Eq. 2-3), refine it on the ESDF (Eq. 4-5). With request.replan it skips
+/// sampling and gain updates and searches the existing roadmap with lambda_replan for a path that
+/// the tracked obstacles' predicted motion does not threaten, fleeing to a safe node when no goal
+/// is safe. See docs/dep-planner.md for the choices beyond the paper.
+///
+/// Reads only the PlanningContext (the map, ESDF, collision checker, obstacle predictor, Rng);
+/// deterministic for a given sequence of maps and requests.
+class DepPlanner final : public ExplorationPlanner {
+ public:
+  /// Throws ConfigError for invalid params.
+  explicit DepPlanner(const DepParams& params = DepParams::paper());
+  ~DepPlanner() override;
+
+  [[nodiscard]] std::string name() const override { return "dep"; }
+  /// Needs map, collision and rng; esdf for the refinement (skipped without one). Throws
+  /// std::invalid_argument for a missing map, collision checker or rng.
+  void setup(const PlanningContext& context) override;
+  PlanningResult plan(const PlanningRequest& request, const TerminationCondition& stop) override;
+  void clear() override;
+  void plannerData(PlannerData& data) const override;
+  [[nodiscard]] PlannerSpecs specs() const override;
+  void mapUpdated(const MapUpdate& update) override;
+  [[nodiscard]] ParamSet effectiveParams() const override { return params_.toParams(); }
+
+  /// The roadmap built so far.
+  [[nodiscard]] const Roadmap& roadmap() const { return roadmap_; }
+  [[nodiscard]] const DepParams& params() const { return params_; }
+  [[nodiscard]] const DepIterationStats& lastIteration() const { return stats_; }
+  /// True if the update rule has permanently zeroed node `id`.
+  [[nodiscard]] bool zeroed(NodeId id) const;
+
+ private:
+  // kFree: free with the context's (margin-inflated) box; kTight: free only with the bare robot
+  // box (e.g. through a narrow door), used when nothing worth exploring is reachable otherwise.
+  enum class EdgeState : std::uint8_t { kFree, kTight, kBlocked, kDirty };
+  struct Candidate {
+    NodeId goal = 0;
+    std::vector<NodeId> nodes;
+    std::vector<Pose> waypoints;
+    double gain = 0.0;
+    double time_s = 0.0;
+    double score = 0.0;
+  };
+
+  int grow(const Vec3& robot_m, const TerminationCondition& stop, std::vector<NodeId>& added);
+  int sampleStage(const Aabb& region, const TerminationCondition& stop, std::vector<NodeId>& added);
+  int gapFill(const Aabb& local, std::vector<NodeId>& added);
+  int connect(const std::vector<NodeId>& added);
+  [[nodiscard]] bool sensorCondition(const Vec3& a, const Vec3& b) const;
+  [[nodiscard]] bool edgeUsable(NodeId from, NodeId to, bool tight);
+  [[nodiscard]] EdgeState checkEdge(const Vec3& a, const Vec3& b) const;
+  [[nodiscard]] Vec3 retract(const Vec3& p) const;
+  [[nodiscard]] std::vector<SearchSource> sources(const Vec3& robot_m, double now_s,
+                                                  bool tight) const;
+  [[nodiscard]] bool startSegmentFree(const Vec3& robot_m, const Vec3& node_m, bool tight) const;
+  ShortestPathTree search(const PlanningRequest& request, bool tight);
+  void updateGains(const ShortestPathTree& tree, double now_s, const TerminationCondition& stop);
+  void evaluate(NodeId id, double now_s);
+  [[nodiscard]] double distanceToLastPath(const Vec3& p) const;
+  [[nodiscard]] Candidate makeCandidate(const ShortestPathTree& tree, NodeId goal,
+                                        const Pose& current) const;
+  /// True if the profile the vehicle would fly from its current state is unsafe: a sample of it
+  /// not free (bare box), or a conflict with a tracked obstacle's predicted motion.
+  [[nodiscard]] bool threatened(const std::vector<Pose>& waypoints,
+                                const PlanningRequest& request) const;
+  PlanningResult replan(const PlanningRequest& request);
+  PlanningResult evade(const PlanningRequest& request, const ShortestPathTree& tree);
+  PlanningResult finish(const PlanningRequest& request, Candidate best);
+
+  DepParams params_;
+  PlanningContext context_;
+  bool ready_ = false;
+  Roadmap roadmap_;
+  std::unique_ptr<GainEvaluator> gain_;
+  std::unique_ptr<TrajectoryOptimizer> optimizer_;
+  std::unique_ptr<CollisionChecker> tight_;         // the bare robot box (no safety margin)
+  std::vector<std::vector<EdgeState>> edge_state_;  // parallel to roadmap_.neighbours(id)
+  std::vector<char> zeroed_;                        // per node
+  static constexpr std::uint8_t kUncovered = 0, kCovered = 1, kNoFit = 2;
+  std::vector<std::uint8_t> coverage_;  // per map voxel: gap-fill state (see gapFill)
+  std::vector<Vec3> last_path_m_;       // waypoints of the last trajectory
+  std::vector<Pose> last_unrefined_;
+  std::vector<NodeId> last_candidates_;
+  int iterations_without_new_nodes_ = 0;
+  DepIterationStats stats_;
+};
+
+}  // namespace dep

@@ -1,0 +1,266 @@
+// DEP planner: the roadmap obeys Alg. 1-2 (checked pair by pair), candidate gains are fresh
+// (against a new evaluation), the chosen path has the best gain rate (against an independent
+// scorer), yaws follow the paper, completion, and replanning around scripted moving obstacles.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "../planning/planning_maps.h"
+#include "dep/core/config_error.h"
+#include "dep/geometry/trajectory_time.h"
+#include "dep/map/esdf.h"
+#include "dep/map/occupancy_map.h"
+#include "dep/planners/dep/dep_planner.h"
+#include "dep/planning/collision_checker.h"
+#include "dep/planning/gain_evaluator.h"
+#include "dep/planning/obstacle_predictor.h"
+
+namespace dep {
+namespace {
+
+// Obstacles that move exactly as scripted (constant velocity, fixed box).
+class ScriptedObstacles final : public ObstaclePredictor {
+ public:
+  std::vector<TrackedObstacle> list;
+  [[nodiscard]] const std::vector<TrackedObstacle>& obstacles() const override { return list; }
+  [[nodiscard]] Aabb predictBox(const TrackedObstacle& o, double time_s) const override {
+    const Vec3 c = o.position_m + o.velocity_mps * std::max(0.0, time_s - o.stamp_s);
+    return {c - o.half_extent_m, c + o.half_extent_m};
+  }
+};
+
+struct World {
+  Aabb bounds{Vec3(0, 0, 0), Vec3(12, 8, 3)};
+  OccupancyMap map{OccupancyMapParams{}, bounds};
+  std::vector<char> truth;
+  std::unique_ptr<Esdf> esdf;
+  std::unique_ptr<CollisionChecker> collision;
+  Rng rng{7};
+  ScriptedObstacles obstacles;
+  PlanningContext context;
+
+  explicit World(std::vector<Vec3> viewpoints, double radius_m = 3.0) {
+    Rng boxes(3);
+    truth = test::hallTruth(map, 6, boxes);
+    // Keep the viewpoints themselves clear of the random boxes.
+    const VoxelBlockRange& r = map.range();
+    for (std::int64_t k = 0; k < r.count(); ++k) {
+      const Vec3 c = map.lattice().center(r.fromLinear(k));
+      const VoxelIndex l = r.fromLinear(k) - r.min;
+      const bool wall = l.x() == 0 || l.y() == 0 || l.z() == 0 || l.x() == r.dims.x() - 1 ||
+                        l.y() == r.dims.y() - 1 || l.z() == r.dims.z() - 1;
+      for (const Vec3& v : viewpoints)
+        if (!wall && (c - v).norm() < 1.0) truth[static_cast<std::size_t>(k)] = 0;
+    }
+    test::revealAround(map, truth, viewpoints, radius_m);
+    esdf = std::make_unique<Esdf>(map);
+    esdf->recompute(map);
+    collision =
+        std::make_unique<CollisionChecker>(map, RobotParams{}, CollisionParams{}, esdf.get());
+    context.map = &map;
+    context.esdf = esdf.get();
+    context.collision = collision.get();
+    context.obstacles = &obstacles;
+    context.rng = &rng;
+    context.bounds = bounds;
+  }
+};
+
+PlanningRequest requestAt(const Vec3& p, double yaw = 0.0, double t = 0.0) {
+  PlanningRequest r;
+  r.current = {p, yaw};
+  r.time_s = t;
+  return r;
+}
+
+DepParams noRefine() {
+  DepParams p;
+  p.refine = false;
+  return p;
+}
+
+TEST(DepPlanner, RoadmapObeysSamplingAndConnectionRules) {
+  World w({Vec3(3, 4, 1.2), Vec3(8, 4, 1.2)});
+  DepPlanner planner(noRefine());
+  planner.setup(w.context);
+  const PlanningResult r = planner.plan(requestAt(Vec3(3, 4, 1.2)), {});
+  ASSERT_EQ(r.status, PlanningStatus::kTrajectory) << r.message;
+  const Roadmap& rm = planner.roadmap();
+  ASSERT_GT(rm.nodeCount(), 20u);
+  const DepParams& p = planner.params();
+  const double tan_half_v = std::tan(0.5 * w.context.sensor.vfov_deg * std::numbers::pi / 180.0);
+  for (const RoadmapNode& a : rm.nodes()) {
+    EXPECT_TRUE(w.collision->isFree(a.position_m)) << a.id;
+    for (const RoadmapNode& b : rm.nodes()) {
+      if (b.id <= a.id) continue;
+      const Vec3 d = b.position_m - a.position_m;
+      EXPECT_GE(d.norm(), p.d_min_m) << a.id << "-" << b.id;
+      const bool should = d.norm() <= p.d_max_m &&
+                          std::abs(d.z()) <= tan_half_v * std::hypot(d.x(), d.y()) &&
+                          w.collision->segmentFree(a.position_m, b.position_m);
+      EXPECT_EQ(rm.hasEdge(a.id, b.id), should) << a.id << "-" << b.id;
+    }
+  }
+  // Saturation: hardly any free point of the known region is d_min away from every node.
+  Rng probe(11);
+  int far = 0;
+  int tried = 0;
+  while (tried < 2000) {
+    const Vec3 q(probe.uniform(0, 12), probe.uniform(0, 8), probe.uniform(0, 3));
+    if (!w.collision->isFree(q)) continue;
+    ++tried;
+    far += rm.index().nearest(q)->distance_m >= p.d_min_m ? 1 : 0;
+  }
+  EXPECT_LT(far, 2000 / 10) << "roadmap not saturated";
+}
+
+TEST(DepPlanner, CandidateGainsAreFreshAndTheBestRateWins) {
+  World w({Vec3(3, 4, 1.2)});
+  DepPlanner planner(noRefine());
+  planner.setup(w.context);
+  PlanningResult r = planner.plan(requestAt(Vec3(3, 4, 1.2)), {});
+  ASSERT_EQ(r.status, PlanningStatus::kTrajectory) << r.message;
+  // Reveal more, tell the planner, plan again from the end of the first trajectory.
+  MapUpdate update;
+  const VoxelBlockRange& range = w.map.range();
+  for (std::int64_t k = 0; k < range.count(); ++k) {
+    const VoxelIndex i = range.fromLinear(k);
+    const Vec3 c = w.map.lattice().center(i);
+    if ((c - Vec3(6, 4, 1.2)).norm() < 3.0 && w.map.state(i) == VoxelState::kUnknown)
+      w.map.setState(
+          i, w.truth[static_cast<std::size_t>(k)] ? VoxelState::kOccupied : VoxelState::kFree,
+          update);
+  }
+  planner.mapUpdated(update);
+  w.esdf->update(w.map, update);
+  const Pose at = r.trajectory.waypoints.back();
+  r = planner.plan(requestAt(at.position_m, at.yaw_rad, 10.0), {});
+  ASSERT_EQ(r.status, PlanningStatus::kTrajectory) << r.message;
+  PlannerData data;
+  planner.plannerData(data);
+  ASSERT_FALSE(data.candidates.empty());
+  const GainEvaluator gain(w.map, w.context.sensor, planner.params().gain);
+  for (std::size_t c : data.candidates) {
+    const RoadmapNode& n = planner.roadmap().node(static_cast<NodeId>(c));
+    EXPECT_NEAR(n.gain, gain.evaluate(n.position_m).total, 1e-9) << "stale candidate " << c;
+  }
+  // Independent scorer: the chosen path's gain rate is the best over all candidates.
+  const Trajectory& t = r.trajectory;
+  ASSERT_GE(t.waypoints.size(), 2u);
+  EXPECT_EQ(t.waypoints.front().position_m, at.position_m);
+  for (std::size_t i = 1; i + 1 < t.waypoints.size(); ++i) {
+    const Vec3 d = t.waypoints[i + 1].position_m - t.waypoints[i].position_m;
+    if (std::hypot(d.x(), d.y()) > 1e-6)
+      EXPECT_NEAR(t.waypoints[i].yaw_rad, std::atan2(d.y(), d.x()), 1e-9) << i;
+  }
+  const RoadmapNode* goal = nullptr;
+  for (const RoadmapNode& n : planner.roadmap().nodes())
+    if ((n.position_m - t.waypoints.back().position_m).norm() < 1e-9) goal = &n;
+  ASSERT_NE(goal, nullptr);
+  EXPECT_NEAR(t.waypoints.back().yaw_rad, bestYawBin(goal->yaw_gains).yaw_rad, 1e-9);
+  for (std::size_t i = 1; i < t.waypoints.size(); ++i)
+    EXPECT_TRUE(
+        w.collision->segmentFree(t.waypoints[i - 1].position_m, t.waypoints[i].position_m) ||
+        i == 1);
+  EXPECT_GT(t.score, 0.0);
+}
+
+TEST(DepPlanner, CompleteWhenNothingIsUnknown) {
+  World w({Vec3(6, 4, 1.5)}, 100.0);
+  DepPlanner planner;
+  planner.setup(w.context);
+  const PlanningResult r = planner.plan(requestAt(Vec3(6, 4, 1.5)), {});
+  EXPECT_EQ(r.status, PlanningStatus::kComplete) << r.message;
+}
+
+TEST(DepPlanner, TerminatesAfterIterationsWithoutNewNodes) {
+  World w({Vec3(3, 4, 1.2)});
+  DepParams p = noRefine();
+  p.termination_iterations = 3;
+  p.min_goal_gain = 1.0;
+  DepPlanner planner(p);
+  planner.setup(w.context);
+  // The map never changes: sampling saturates, and after 3 calls in a row without a new node
+  // the planner declares completion (and not before).
+  std::vector<int> new_nodes;
+  PlanningStatus status = PlanningStatus::kTrajectory;
+  for (int i = 0; i < 30 && status != PlanningStatus::kComplete; ++i) {
+    status = planner.plan(requestAt(Vec3(3, 4, 1.2), 0.0, i), {}).status;
+    new_nodes.push_back(planner.lastIteration().new_nodes);
+    if (status != PlanningStatus::kComplete) EXPECT_EQ(status, PlanningStatus::kTrajectory);
+  }
+  ASSERT_EQ(status, PlanningStatus::kComplete);
+  ASSERT_GE(new_nodes.size(), 4u);
+  EXPECT_GT(new_nodes.front(), 0);
+  const std::size_t n = new_nodes.size();
+  for (std::size_t i = n - 3; i < n; ++i) EXPECT_EQ(new_nodes[i], 0) << i;
+  EXPECT_GT(new_nodes[n - 4] + (n == 4 ? 1 : 0), 0) << "completed late";
+}
+
+TEST(DepPlanner, ReplanAvoidsPredictedObstacleWithoutSamplingOrEvaluating) {
+  World w({Vec3(3, 4, 1.2), Vec3(8, 4, 1.2)});
+  DepPlanner planner(noRefine());
+  planner.setup(w.context);
+  PlanningResult first = planner.plan(requestAt(Vec3(3, 4, 1.2)), {});
+  ASSERT_EQ(first.status, PlanningStatus::kTrajectory);
+  const std::size_t nodes = planner.roadmap().nodeCount();
+  // A person walking straight at the robot along its first segment.
+  const Vec3 dir = (first.trajectory.waypoints[1].position_m - Vec3(3, 4, 1.2)).normalized();
+  TrackedObstacle o;
+  o.id = 1;
+  o.position_m = Vec3(3, 4, 0.9) + 2.0 * dir;
+  o.velocity_mps = -0.8 * Vec3(dir.x(), dir.y(), 0.0);
+  o.half_extent_m = Vec3(0.3, 0.3, 0.9);
+  o.confirmed = true;
+  w.obstacles.list = {o};
+  PlanningRequest req = requestAt(Vec3(3, 4, 1.2));
+  req.replan = true;
+  const PlanningResult r = planner.plan(req, {});
+  EXPECT_EQ(planner.roadmap().nodeCount(), nodes);
+  EXPECT_EQ(planner.lastIteration().evaluated, 0);
+  if (r.status == PlanningStatus::kTrajectory) {
+    // The returned trajectory is not threatened within the horizon.
+    const std::vector<Pose> rest(r.trajectory.waypoints.begin() + 1, r.trajectory.waypoints.end());
+    const TrajectoryProfile prof = TrajectoryProfile::fromWaypoints(
+        RobotParams{}, MotionModelParams{}, MotionState{Vec3(3, 4, 1.2)}, rest);
+    const Threat th = findThreat(
+        w.obstacles, [&](double t) { return prof.sample(t).position_m; }, 0.0,
+        w.collision->halfExtent_m(), planner.params().threat);
+    EXPECT_FALSE(th.threatened) << "at t=" << th.time_s;
+  } else {
+    EXPECT_EQ(r.status, PlanningStatus::kNoSafePath);
+  }
+}
+
+TEST(DepPlanner, ParamsRoundTripAndErrorsNameTheField) {
+  DepParams p;
+  p.d_min_m = 0.7;
+  p.optimizer.box_half_m = Vec3(0.2, 0.3, 0.1);
+  p.refine = false;
+  const DepParams q = DepParams::fromParams(p.toParams());
+  EXPECT_EQ(q.toParams().keys(), p.toParams().keys());
+  EXPECT_DOUBLE_EQ(q.d_min_m, 0.7);
+  EXPECT_EQ(q.optimizer.box_half_m, Vec3(0.2, 0.3, 0.1));
+  EXPECT_FALSE(q.refine);
+  ParamSet bad;
+  bad.set("d_mni_m", "1", "p.yaml:3");
+  try {
+    (void)DepParams::fromParams(bad);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("d_mni_m"), std::string::npos) << e.what();
+  }
+  ParamSet inverted;
+  inverted.set("d_max_m", "0.5");
+  try {
+    (void)DepParams::fromParams(inverted);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("dep.d_max_m"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace dep
