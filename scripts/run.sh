@@ -1,11 +1,10 @@
 #!/usr/bin/env bash
-# The main job: builds DEP (release) and flies the built-in `cafe` scenario along its tour through
-# the whole stack, printing a summary and writing out/cafe/{metrics.json,coverage.csv,
-# trajectory.csv,map.bt} plus a top-down picture out/cafe/cafe.png.
+# The main job: builds DEP (release) and explores the built-in `cafe` scenario with the DEP planner
+# from the sensor alone, printing live progress and a summary and writing
+# out/cafe/{metrics.json,timing.json,coverage.csv,trajectory.csv,map.bt,roadmap.png}.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake --preset release >/dev/null
 cmake --build --preset release -j "$(nproc)" --target dep
 mkdir -p out/cafe
-build/release/bin/dep world render cafe --out out/cafe/cafe.png
-build/release/bin/dep fly cafe --path scenarios/paths/cafe_tour.csv --out out/cafe --seed 1
+build/release/bin/dep explore cafe --planner dep --seed 1 --out out/cafe

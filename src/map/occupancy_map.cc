@@ -433,7 +433,11 @@ void OccupancyMap::integrate(const DepthImage& image, const CameraModel& camera,
       Vec3 end;
       std::uint32_t kind;
       if (depth * depth * ray_norm2 <= range2) {
-        end = origin + depth * ray;
+        // A return lies on a surface; nudge it kSurfaceBias_m along the ray, into the surface,
+        // so a surface lying on a voxel face marks the voxel behind it (the solid side), not
+        // the empty one in front. Without this, every top face and every +x/+y face on a face
+        // of the lattice (common in built scenes) grows its obstacle by one empty voxel.
+        end = origin + (depth + OccupancyMap::kSurfaceBias_m / std::sqrt(ray_norm2)) * ray;
         kind = kHit;
       } else {
         // No return within range: free up to the range limit, its voxel untouched (OctoMap).

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <tuple>
 #include <utility>
+#include <vector>
 
 #include "dep/core/config_error.h"
 #include "dep/map/occupancy_map.h"
@@ -14,6 +15,13 @@ namespace dep {
 
 namespace {
 
+using Vec2 = Eigen::Vector2d;
+
+// A confirmed track with this many times confirm_observations complete (not partial) views
+// rides through partial views.
+constexpr int kEstablishedFactor = 2;
+// ... if its prediction is within max(min_footprint_m, this) of the partial view's centre.
+constexpr double kMinRideDistance_m = 0.25;
 // Image neighbourhood (in samples, each way) within which returns may join one cluster.
 constexpr int kClusterWindow = 2;
 // A return whose left or right sample neighbour is this much closer is cut by an occluder.
@@ -21,6 +29,8 @@ constexpr double kOcclusionJump_m = 0.3;
 // Measurement noise multiplier for clusters cut by the image's side or by an occluder.
 constexpr double kPartialNoiseFactor = 3.0;
 
+// Points closer than this along a camera's axis are not compared with its frame.
+constexpr double kMinDepth_m = 0.05;
 // The motion margin is at least this many depth-noise standard deviations.
 constexpr double kNoiseMarginFactor = 5.0;
 
@@ -211,7 +221,16 @@ bool DynamicObstacleTracker::measure(Measurement& m, const FrameInfo& f) const {
 void DynamicObstacleTracker::correct(Track& t, const Measurement& m, double time_s) const {
   const double dt = std::max(0.0, time_s - t.filter_time_s);
   const double q = params_.process_accel_mps2 * params_.process_accel_mps2;
-  // A cluster cut by the image's side is only part of the obstacle: its centre is less certain.
+  // A cluster cut by the image's side or by an occluder is only part of the obstacle: its centre
+  // moves as the cut moves, not as the obstacle does. An established track rides through such
+  // views on its prediction while it stays close to them; otherwise the centre is fused as less
+  // certain.
+  const Vec2 predicted(t.fx.p + t.fx.v * dt, t.fy.p + t.fy.v * dt);
+  const bool established =
+      t.obs.confirmed && t.full_observations >= kEstablishedFactor * params_.confirm_observations;
+  const bool ride = m.partial && established &&
+                    (predicted - m.center_m.head<2>()).norm() <=
+                        std::max(params_.min_footprint_m, kMinRideDistance_m);
   const double sigma = params_.measurement_stddev_m * (m.partial ? kPartialNoiseFactor : 1.0);
   const double r = sigma * sigma;
   auto step = [&](AxisFilter& f, double z) {
@@ -220,6 +239,12 @@ void DynamicObstacleTracker::correct(Track& t, const Measurement& m, double time
     const double ppp = f.ppp + 2.0 * dt * f.ppv + dt * dt * f.pvv + q * dt * dt * dt * dt / 4.0;
     const double ppv = f.ppv + dt * f.pvv + q * dt * dt * dt / 2.0;
     const double pvv = f.pvv + q * dt * dt;
+    if (ride) {
+      f.ppp = ppp;
+      f.ppv = ppv;
+      f.pvv = pvv;
+      return;
+    }
     const double s = ppp + r;
     const double kp = ppp / s;
     const double kv = ppv / s;
@@ -232,6 +257,16 @@ void DynamicObstacleTracker::correct(Track& t, const Measurement& m, double time
   };
   step(t.fx, m.center_m.x());
   step(t.fy, m.center_m.y());
+  if (!m.partial && t.full_observations == 0) {
+    // The first complete view: the position the partial ones suggested (a centre moving with the
+    // cut) is replaced and the velocity made uncertain again; an unconfirmed track counts its
+    // travel from here.
+    const double r0 = params_.measurement_stddev_m * params_.measurement_stddev_m;
+    const double s0 = params_.initial_speed_stddev_mps * params_.initial_speed_stddev_mps;
+    t.fx = {m.center_m.x(), t.fx.v, r0, 0.0, s0};
+    t.fy = {m.center_m.y(), t.fy.v, r0, 0.0, s0};
+    if (!t.obs.confirmed) t.first_center_m = m.center_m;
+  }
   const double speed = std::hypot(t.fx.v, t.fy.v);
   if (speed > params_.max_speed_mps) {
     t.fx.v *= params_.max_speed_mps / speed;
@@ -241,11 +276,15 @@ void DynamicObstacleTracker::correct(Track& t, const Measurement& m, double time
 
   const double a = params_.extent_smoothing;
   TrackedObstacle& o = t.obs;
-  o.half_extent_m = (1.0 - a) * o.half_extent_m + a * m.half_extent_m;
-  o.position_m = Vec3(t.fx.p, t.fy.p, (1.0 - a) * o.position_m.z() + a * m.center_m.z());
+  if (!ride) {  // a partial view's extent is not the obstacle's
+    o.half_extent_m = (1.0 - a) * o.half_extent_m + a * m.half_extent_m;
+    o.position_m.z() = (1.0 - a) * o.position_m.z() + a * m.center_m.z();
+  }
+  o.position_m.head<2>() = Vec2(t.fx.p, t.fy.p);
   o.velocity_mps = Vec3(t.fx.v, t.fy.v, 0.0);
   o.stamp_s = time_s;
   ++o.observations;
+  if (!m.partial) ++t.full_observations;
   if (!o.confirmed && o.observations >= params_.confirm_observations &&
       xyDistance(o.position_m, t.first_center_m) >= params_.confirm_travel_m) {
     o.confirmed = true;
@@ -258,7 +297,7 @@ void DynamicObstacleTracker::correct(Track& t, const Measurement& m, double time
 bool DynamicObstacleTracker::seenThroughBefore(const PastFrame& f, const CameraModel& camera,
                                                const Vec3& p_world) const {
   const Vec3 pc = f.T_cw * p_world;
-  if (pc.x() <= 0.0) return false;
+  if (pc.x() < kMinDepth_m) return false;
   const auto px = camera.project(pc);
   const auto u0 = static_cast<int>(std::lround(px->x()));
   const auto v0 = static_cast<int>(std::lround(px->y()));
@@ -552,6 +591,7 @@ TrackerFrameStats DynamicObstacleTracker::update(const DepthImage& image, const 
     t.obs.stamp_s = now;
     t.obs.first_seen_s = now;
     t.obs.observations = 1;
+    t.full_observations = m.partial ? 0 : 1;
     t.obs.confirmed = params_.confirm_observations <= 1 && params_.confirm_travel_m <= 0.0;
     const double r = params_.measurement_stddev_m * params_.measurement_stddev_m;
     const double s = params_.initial_speed_stddev_mps * params_.initial_speed_stddev_mps;
@@ -604,7 +644,7 @@ TrackerFrameStats DynamicObstacleTracker::update(const DepthImage& image, const 
       const Vec3 corner((k & 1) ? box.max.x() : box.min.x(), (k & 2) ? box.max.y() : box.min.y(),
                         (k & 4) ? box.max.z() : box.min.z());
       const Vec3 cc = T_cw * corner;
-      if (cc.x() < 0.05) {
+      if (cc.x() < kMinDepth_m) {
         near = true;
         break;
       }

@@ -70,9 +70,11 @@ void visitSessionParams(P& p, F&& f) {
   f("tracker.free_observations", p.tracker.free_observations);
   f("tracker.clearance_voxels", p.tracker.clearance_voxels);
   f("tracker.unknown_clearance_m", p.tracker.unknown_clearance_m);
+  f("tracker.motion_reference_s", p.tracker.motion_reference_s);
+  f("tracker.motion_margin_m", p.tracker.motion_margin_m);
   f("tracker.floor_clearance_m", p.tracker.floor_clearance_m);
   f("tracker.static_probability", p.tracker.static_probability);
-  f("tracker.cluster_cell_m", p.tracker.cluster_cell_m);
+  f("tracker.cluster_gap_m", p.tracker.cluster_gap_m);
   f("tracker.min_cluster_points", p.tracker.min_cluster_points);
   f("tracker.gate_m", p.tracker.gate_m);
   f("tracker.gate_margin_m", p.tracker.gate_margin_m);
@@ -349,7 +351,10 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
   bool flying_trajectory = false;
   std::optional<double> threat_first_s;  // first frame of the threat being answered
   int failed_plans = 0;                  // consecutive failures (see SessionParams)
-  std::int64_t known_at_failure = -1;    // map.knownCount() at the last failure
+  double next_plan_s = 0.0;              // no plan before this time (waiting for people to pass)
+  // How long to hover before asking again when moving obstacles cut every path off [s].
+  constexpr double kObstacleWait_s = 0.5;
+  std::int64_t known_at_failure = -1;  // map.knownCount() at the last failure
 
   auto callPlanner = [&](bool replan) {
     PlanningRequest request;
@@ -418,6 +423,13 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
       rec.status = "complete";
       ex.exploration_time_s = sim.now_s();
       return true;
+    }
+    if (status == PlanningStatus::kNoSafePath && !tracker.obstacles().empty()) {
+      // Cut off by moving obstacles: hover and ask again shortly. Not a failure: people pass.
+      vehicle.stop();
+      flying_trajectory = false;
+      next_plan_s = sim.now_s() + kObstacleWait_s;
+      return false;
     }
     // A failure (or an empty trajectory): look around to see more, then plan again.
     vehicle.commandYawScan(2.0 * std::numbers::pi);
@@ -495,7 +507,7 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
       }
     }
     new_frame = false;
-    if (!pending && vehicle.idle()) {
+    if (!pending && vehicle.idle() && t + kTimeEps >= next_plan_s) {
       flying_trajectory = false;
       callPlanner(false);
       if (applyIfDue()) break;

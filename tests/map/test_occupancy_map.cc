@@ -198,7 +198,9 @@ TEST(OccupancyMap, EachVoxelUpdatedOncePerFrameAndHitsWin) {
       for (int uu = 0; uu < image.width; ++uu) {
         const double d = image.at(uu, v);
         if (!std::isfinite(d)) continue;
-        const VoxelIndex i = map.lattice().indexOf(t * (d * camera.pixelRay(uu, v)));
+        const Vec3 ray = camera.pixelRay(uu, v);
+        const double biased = d + OccupancyMap::kSurfaceBias_m / ray.norm();
+        const VoxelIndex i = map.lattice().indexOf(t * (biased * ray));
         if (map.contains(i)) ends.insert(map.range().linear(i));
       }
     }

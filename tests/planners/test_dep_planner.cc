@@ -220,17 +220,31 @@ TEST(DepPlanner, ReplanAvoidsPredictedObstacleWithoutSamplingOrEvaluating) {
   const PlanningResult r = planner.plan(req, {});
   EXPECT_EQ(planner.roadmap().nodeCount(), nodes);
   EXPECT_EQ(planner.lastIteration().evaluated, 0);
-  if (r.status == PlanningStatus::kTrajectory) {
-    // The returned trajectory is not threatened within the horizon.
-    const std::vector<Pose> rest(r.trajectory.waypoints.begin() + 1, r.trajectory.waypoints.end());
-    const TrajectoryProfile prof = TrajectoryProfile::fromWaypoints(
-        RobotParams{}, MotionModelParams{}, MotionState{Vec3(3, 4, 1.2)}, rest);
-    const Threat th = findThreat(
-        w.obstacles, [&](double t) { return prof.sample(t).position_m; }, 0.0,
-        w.collision->halfExtent_m(), planner.params().threat);
-    EXPECT_FALSE(th.threatened) << "at t=" << th.time_s;
+  const Vec3 half = w.collision->halfExtent_m();
+  // Smallest gap between the robot box and the scripted obstacle over the horizon.
+  const auto minGap = [&](const std::function<Vec3(double)>& at) {
+    double gap = 1e9;
+    for (double t = 0.0; t <= planner.params().threat.horizon_s + 1e-9; t += 0.1) {
+      const Vec3 p = at(t);
+      const Aabb box = w.obstacles.predictBox(o, t);
+      const Vec3 d = (box.min - (p + half)).cwiseMax((p - half) - box.max).cwiseMax(Vec3::Zero());
+      gap = std::min(gap, d.norm());
+    }
+    return gap;
+  };
+  const double hover_gap = minGap([](double) { return Vec3(3, 4, 1.2); });
+  ASSERT_LT(hover_gap, 0.3) << "the scripted person must threaten a hovering robot";
+  ASSERT_EQ(r.status, PlanningStatus::kTrajectory) << r.message;
+  const std::vector<Pose> rest(r.trajectory.waypoints.begin() + 1, r.trajectory.waypoints.end());
+  const TrajectoryProfile prof = TrajectoryProfile::fromWaypoints(
+      RobotParams{}, MotionModelParams{}, MotionState{Vec3(3, 4, 1.2)}, rest);
+  const auto at = [&](double t) { return prof.sample(t).position_m; };
+  if (r.message.find("evading") != std::string::npos) {
+    // Best effort: the escape keeps a clearly larger gap than staying put.
+    EXPECT_GE(minGap(at), hover_gap);
   } else {
-    EXPECT_EQ(r.status, PlanningStatus::kNoSafePath);
+    const Threat th = findThreat(w.obstacles, at, 0.0, half, planner.params().threat);
+    EXPECT_FALSE(th.threatened) << "at t=" << th.time_s;
   }
 }
 

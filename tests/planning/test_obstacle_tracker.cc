@@ -857,6 +857,47 @@ INSTANTIATE_TEST_SUITE_P(Sensors, EmergingTest,
                          ::testing::Values(Sensor::kDefault, Sensor::kPaper, Sensor::kNoisy),
                          [](const auto& param_info) { return sensorName(param_info.param); });
 
+TEST_P(EmergingTest, ThreeWalkersHidingEachOtherKeepTheirTracks) {
+  // Three walkers at 1.3, 2.3 and 3.3 m ahead, walking the same way from the first frame; the
+  // nearest passes in front of the others (as seen from the drone) and hides them for a while.
+  Scenario s = room(-1.0, 8.0, -3.0, 11.0);
+  s.sensor = sensor(GetParam());
+  s.start = poseAt(1.0, 4.0, 1.0);
+  const double xs[] = {2.3, 3.3, 4.3};
+  for (int i = 0; i < 3; ++i) {
+    s.world.walkers.push_back(
+        walker({Vec3(xs[i], 1.5 + 0.8 * i, 0), Vec3(xs[i], 7.0 - 0.6 * i, 0)}));
+  }
+  const auto frames = run(s, 6.0);
+  double worst = 0.0;
+  // A walker counts as well seen with this many pixels (300 at 160x120).
+  const double well_seen = 300.0 * (s.sensor.width_px / 160.0) * (s.sensor.height_px / 120.0);
+  std::set<int> ids;
+  int checked = 0;
+  for (const FrameRecord& r : frames) {
+    ASSERT_LE(r.confirmed.size(), 3u) << "t = " << r.t;
+    for (const auto& o : r.confirmed) ids.insert(o.id);
+    if (r.t < 2.5) continue;
+    for (int i = 0; i < 3; ++i) {
+      if (r.walker_pixels[i] < well_seen) continue;
+      ++checked;
+      const TrackedObstacle* o = nearest(r.confirmed, r.walker_box[i].center());
+      ASSERT_NE(o, nullptr) << "t = " << r.t;
+      worst = std::max(worst, xyDist(o->position_m, r.walker_box[i].center()));
+      // Looser than elsewhere: a walker coming out from behind another is first seen in part,
+      // and the part biases the centre (see docs/dynamic-obstacles.md, known weaknesses).
+      EXPECT_LE(xyDist(o->position_m, r.walker_box[i].center()), 0.7)
+          << "t = " << r.t << " walker " << i << " at " << r.walker_box[i].center().transpose()
+          << " v " << r.walker_velocity[i].transpose() << " track " << o->id << " at "
+          << o->position_m.transpose() << " v " << o->velocity_mps.transpose() << " seen "
+          << o->stamp_s << " px " << r.walker_pixels[i];
+    }
+  }
+  EXPECT_GE(checked, 50);
+  EXPECT_LE(ids.size(), 3u);
+  RecordProperty("worst_position_error_m", std::to_string(worst));
+}
+
 TEST_P(EmergingTest, TracksAWalkerWalkingInViewFromTheFirstFrame) {
   // The map knows nothing at first, so the walker enters it as an obstacle; its motion is seen
   // by comparing frames 0.4 s apart, and from then on it is masked and tracked.

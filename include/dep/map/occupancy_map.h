@@ -165,6 +165,10 @@ class OccupancyMap {
   /// per-pixel rays or the faster sampled rays. Throws std::invalid_argument if the image size
   /// differs from the camera's or the pose is not finite. Complexity: O(pixels + voxels traversed);
   /// no allocation once the first frames have sized the scratch buffers.
+  /// A return's end point is taken this far beyond the measured depth along its ray [m], so a
+  /// surface lying exactly on a voxel face is attributed to the voxel behind it (the solid side)
+  /// rather than the empty one in front (see docs/maps.md).
+  static constexpr double kSurfaceBias_m = 1e-4;
   MapUpdate integrate(const DepthImage& image, const CameraModel& camera);
   /// As above, writing into `update` (cleared first) so its storage is reused across frames.
   void integrate(const DepthImage& image, const CameraModel& camera, MapUpdate& update);

@@ -59,8 +59,9 @@ struct ObstacleTrackerParams {
   int min_cluster_points = 8;
 
   // --- Association and boxes ---
-  /// A cluster centre within this xy distance of a track's predicted centre (plus the track's
-  /// prediction growth) may be associated with it [m], default 0.7.
+  /// A cluster whose centre is within this xy distance (plus the track's prediction growth) of
+  /// the stretch from a track's last estimate to its predicted centre may be associated with it
+  /// [m], default 0.7. Pairs are taken greedily, nearest first.
   double gate_m = 0.7;
   /// Returns inside a live track's predicted box grown by this are dynamic even without map
   /// evidence (confirmed tracks) or with any free evidence (tentative ones) [m], default 0.25.
@@ -106,8 +107,9 @@ struct ObstacleTrackerParams {
   /// A confirmed track not observed for this long is dropped [s], default 2; until then it is
   /// predicted forward (a person who left the field of view is still somewhere).
   double coast_timeout_s = 2.0;
-  /// A track is dropped after this many consecutive frames in which the camera saw through the
-  /// centre of its predicted box, default 3.
+  /// A track is dropped after this many frames without an observation in which the camera saw
+  /// through the centre of its predicted box (so the obstacle is not where it was predicted),
+  /// default 3.
   int seen_through_frames = 3;
   /// Two tracks whose centres come closer than this (xy) are merged into the older one [m],
   /// default 0.35.
@@ -133,13 +135,15 @@ struct TrackerFrameStats {
   int masked_pixels = 0;   ///< pixels set in the mask this frame
 };
 
-/// Finds depth returns that lie where the map knows space to be free (something is there now that
-/// was not before), clusters them, associates clusters with tracks over frames and estimates each
-/// track's velocity. Call update() with every frame BEFORE integrating it into the map; it fills a
-/// per-pixel mask of the returns it attributes to moving obstacles, which the session removes from
-/// the frame (sets to NaN) before integration so people do not leave occupied trails in the map.
-/// Deterministic. Never reads simulator truth. Not thread-safe; const queries may run
-/// concurrently with each other. See docs/dynamic-obstacles.md.
+/// Finds depth returns that lie where the map knows space to be free, or where a frame ~0.4 s ago
+/// saw through (something is there now that was not before), clusters them, associates clusters
+/// with tracks over frames and estimates each track's velocity (constant-velocity Kalman filter).
+/// Call update() with every frame BEFORE integrating it into the map; it fills a per-pixel mask of
+/// the returns it attributes to moving obstacles, which the session removes from the frame (sets
+/// to NaN) before integration so people do not leave occupied trails in the map. Deterministic.
+/// Never reads simulator truth. Keeps a few recent frames (about 5 x width x height floats). Not
+/// thread-safe; const queries may run concurrently with each other. See docs/dynamic-obstacles.md.
+/// Copyable (a copy continues independently).
 class DynamicObstacleTracker final : public ObstaclePredictor {
  public:
   /// Validates `params` (ConfigError naming "tracker.<field>").
@@ -147,8 +151,9 @@ class DynamicObstacleTracker final : public ObstaclePredictor {
   /// Processes one frame taken with `camera` at image.body_pose / image.stamp_s against `map` (as
   /// it was before this frame). `dynamic_mask` is resized to width*height and set to 1 for pixels
   /// attributed to moving obstacles, 0 elsewhere. Frames should come in time order (an older
-  /// stamp is treated as no time passing). Throws std::invalid_argument if the image size differs
-  /// from the camera's. Cost: O(sampled pixels x live tracks + pixels in the tracks' image boxes).
+  /// stamp is treated as no time passing and clears the frame history). Throws
+  /// std::invalid_argument if the image size differs from the camera's. Cost: O(sampled pixels x
+  /// live tracks + pixels in the observed tracks' image boxes).
   TrackerFrameStats update(const DepthImage& image, const CameraModel& camera,
                            const OccupancyMap& map, std::vector<std::uint8_t>& dynamic_mask);
   /// The confirmed tracks, in id order (coasting ones included until they are dropped).
@@ -161,7 +166,7 @@ class DynamicObstacleTracker final : public ObstaclePredictor {
   [[nodiscard]] const std::vector<TrackedObstacle>& allTracks() const;
   /// The validated parameters.
   [[nodiscard]] const ObstacleTrackerParams& params() const;
-  /// Forgets every track (ids keep increasing).
+  /// Forgets every track and the frame history (ids keep increasing).
   void clear();
 
  private:
@@ -188,6 +193,7 @@ class DynamicObstacleTracker final : public ObstaclePredictor {
     Vec3 first_center_m = Vec3::Zero();
     double filter_time_s = 0.0;
     int seen_through = 0;
+    int full_observations = 0;  // observations not cut by the image's side or an occluder
     bool observed_now = false;
     double integrated_s = 0.0;  // last frame whose returns were left in for integration
     Aabb mask_box;

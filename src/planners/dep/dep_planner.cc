@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include "dep/geometry/dda.h"
@@ -75,6 +76,7 @@ void DepPlanner::clear() {
   last_unrefined_.clear();
   last_candidates_.clear();
   iterations_without_new_nodes_ = 0;
+  flew_since_last_plan_ = true;
   stats_ = {};
 }
 
@@ -311,9 +313,10 @@ bool DepPlanner::startSegmentFree(const Vec3& robot_m, const Vec3& node_m, bool 
   return clear;
 }
 
-std::vector<SearchSource> DepPlanner::sources(const Vec3& robot_m, double now_s, bool tight) const {
+std::vector<SearchSource> DepPlanner::sources(const Vec3& robot_m, double now_s, bool tight,
+                                              bool dynamic) const {
   std::vector<SearchSource> out;
-  const ObstaclePredictor* obstacles = context_.obstacles;
+  const ObstaclePredictor* obstacles = dynamic ? context_.obstacles : nullptr;
   const double v = context_.robot.max_speed_mps;
   for (double radius = params_.start_radius_m;
        out.empty() && radius <= 4.0 * params_.start_radius_m; radius *= 2.0) {
@@ -344,12 +347,13 @@ std::vector<SearchSource> DepPlanner::sources(const Vec3& robot_m, double now_s,
   return out;
 }
 
-ShortestPathTree DepPlanner::search(const PlanningRequest& request, bool tight) {
+ShortestPathTree DepPlanner::search(const PlanningRequest& request, bool tight,
+                                    bool with_obstacles) {
   const Vec3 robot = request.current.position_m;
-  const std::vector<SearchSource> src = sources(robot, request.time_s, tight);
+  const std::vector<SearchSource> src = sources(robot, request.time_s, tight, with_obstacles);
   if (src.empty()) return {};
   const ObstaclePredictor* obstacles = context_.obstacles;
-  const bool dynamic = obstacles != nullptr && !obstacles->obstacles().empty();
+  const bool dynamic = with_obstacles && obstacles != nullptr && !obstacles->obstacles().empty();
   const double v = context_.robot.max_speed_mps;
   const double now = request.time_s;
   const Vec3 half = context_.collision->halfExtent_m();
@@ -526,6 +530,7 @@ PlanningResult DepPlanner::finish(const PlanningRequest& request, Candidate best
   r.trajectory.score = best.score;
   last_path_m_.clear();
   for (const Pose& p : path) last_path_m_.push_back(p.position_m);
+  flew_since_last_plan_ = true;
   r.stats.emplace_back("new_nodes", stats_.new_nodes);
   r.stats.emplace_back("nodes", static_cast<double>(roadmap_.nodeCount()));
   r.stats.emplace_back("gain_evaluations", stats_.evaluated);
@@ -549,7 +554,14 @@ PlanningResult DepPlanner::plan(const PlanningRequest& request, const Terminatio
   std::vector<NodeId> added;
   stats_.new_nodes = grow(request.current.position_m, stop, added);
   stats_.new_edges = connect(added);
-  iterations_without_new_nodes_ = added.empty() ? iterations_without_new_nodes_ + 1 : 0;
+  // Only iterations after a flown trajectory count towards termination: hovering while people
+  // pass (or after a failed plan) cannot reveal anything new.
+  if (!added.empty()) {
+    iterations_without_new_nodes_ = 0;
+  } else if (flew_since_last_plan_) {
+    ++iterations_without_new_nodes_;
+  }
+  flew_since_last_plan_ = false;
   if (stop()) {
     r.status = PlanningStatus::kTimeout;
     r.message = "stopped while sampling";
@@ -582,6 +594,16 @@ PlanningResult DepPlanner::plan(const PlanningRequest& request, const Terminatio
         max_gain = tight_gain;
         stats_.tight = true;
       }
+    }
+  }
+  const bool moving = context_.obstacles != nullptr && !context_.obstacles->obstacles().empty();
+  if (max_gain < params_.min_goal_gain && moving) {
+    // Moving obstacles never end an exploration: if the goals are only cut off by them, wait.
+    const ShortestPathTree unblocked = search(request, true, false);
+    if (unblocked.size() != 0 && reachableMaxGain(unblocked) >= params_.min_goal_gain) {
+      r.status = PlanningStatus::kNoSafePath;
+      r.message = "the goals are cut off by moving obstacles";
+      return r;
     }
   }
   if (tree.size() == 0) {
@@ -684,44 +706,75 @@ PlanningResult DepPlanner::replan(const PlanningRequest& request) {
   return evade(request, tree);
 }
 
-PlanningResult DepPlanner::evade(const PlanningRequest& request, const ShortestPathTree& tree) {
-  // No goal is safe: go to the nearby node that stays farthest from every predicted obstacle
-  // over the horizon, if its path is safe. Staying put is judged by the caller.
-  const ObstaclePredictor* obstacles = context_.obstacles;
+double DepPlanner::profileClearance(const std::vector<Pose>& waypoints,
+                                    const PlanningRequest& request) const {
+  // How well the profile the vehicle would fly keeps clear of the predicted obstacle boxes: the
+  // gap to the nearest one (capped at 1 m) integrated over the horizon [m s]; -infinity if it
+  // leaves free space. The smallest gap alone is no ranking (the predicted boxes grow over the
+  // horizon until every option touches one), nor is the time of the first conflict (an obstacle
+  // already within the margin makes it zero for every option, moving away or not).
+  MotionState start;
+  start.position_m = request.current.position_m;
+  start.velocity_mps = request.velocity_mps;
+  start.yaw_rad = request.current.yaw_rad;
+  const std::vector<Pose> rest(waypoints.begin() + 1, waypoints.end());
+  const TrajectoryProfile profile =
+      rest.empty() ? TrajectoryProfile::brake(context_.robot, params_.motion, start)
+                   : TrajectoryProfile::fromWaypoints(context_.robot, params_.motion, start, rest);
+  const Vec3 half = context_.collision->halfExtent_m() + Vec3::Constant(params_.threat.margin_m);
+  const double now = request.time_s;
+  const double dt = params_.threat.step_s;
+  double score = 0.0;
+  for (double t = 0.0; t <= params_.threat.horizon_s + 1e-9; t += dt) {
+    const Vec3 p = profile.sample(t).position_m;
+    if ((p - start.position_m).norm() >= 0.3 && !tight_->isFree(p)) return -kInf;
+    const Aabb robot{p - half, p + half};
+    double gap_now = 1.0;
+    for (const TrackedObstacle& o : context_.obstacles->obstacles()) {
+      const Aabb box = context_.obstacles->predictBox(o, now + t);
+      const Vec3 gap = (box.min - robot.max).cwiseMax(robot.min - box.max).cwiseMax(Vec3::Zero());
+      gap_now = std::min(gap_now, gap.norm());
+    }
+    score += gap_now * dt;
+  }
+  return score;
+}
+
+PlanningResult DepPlanner::evade(const PlanningRequest& request, const ShortestPathTree&) {
+  // No goal is safe. Best effort, because hovering in a person's way is the worst answer: fly to
+  // the nearby node whose motion keeps the most clearance from the predicted obstacle boxes (see
+  // profileClearance), if that beats staying put by 0.1 m s. Paths are searched on the static map
+  // here: the dynamic edge filter would also cut off the ways out.
   PlanningResult r;
   r.status = PlanningStatus::kNoSafePath;
-  r.message = "no safe path to a goal or away from the moving obstacles";
-  if (obstacles == nullptr) return r;
-  struct Option {
-    NodeId id;
-    double clearance;
-  };
-  std::vector<Option> options;
-  const double now = request.time_s;
-  const double horizon = params_.threat.horizon_s;
+  r.message = "no path keeps clear of the moving obstacles better than hovering";
+  if (context_.obstacles == nullptr || context_.obstacles->obstacles().empty()) return r;
+  ShortestPathTree tree = search(request, false, false);
+  if (tree.size() == 0) tree = search(request, true, false);
+  const double hover = profileClearance({request.current}, request);
+  double best_clearance = hover;
+  std::optional<Candidate> best;
   for (const RoadmapNode& n : roadmap_.nodes()) {
     const double d = tree.distance_m(n.id);
     if (!(d <= params_.evade_radius_m)) continue;
-    double clearance = kInf;
-    for (const TrackedObstacle& o : obstacles->obstacles()) {
-      for (double t = now; t <= now + horizon + 1e-9; t += params_.threat.step_s * 5.0)
-        clearance = std::min(clearance, distanceToBox(n.position_m, obstacles->predictBox(o, t)));
+    Candidate c = makeCandidate(tree, n.id, request.current);
+    const double clearance = profileClearance(c.waypoints, request);
+    if (clearance > best_clearance + 1e-6) {
+      best_clearance = clearance;
+      best = std::move(c);
     }
-    options.push_back({n.id, clearance});
   }
-  std::stable_sort(options.begin(), options.end(),
-                   [](const Option& a, const Option& b) { return a.clearance > b.clearance; });
-  for (const Option& o : options) {
-    Candidate c = makeCandidate(tree, o.id, request.current);
-    if (threatened(c.waypoints, request)) continue;
-    PlanningRequest no_refine = request;
-    no_refine.replan = true;
-    PlanningResult out = finish(no_refine, std::move(c));
-    out.message = "evading moving obstacles";
-    out.stats.emplace_back("evade", 1.0);
-    return out;
-  }
-  return r;
+  context_.log.debug("dep: evade: " + std::to_string(tree.size() == 0 ? 0 : 1) +
+                     " tree, hover gap " + std::to_string(hover) + " m, best gap " +
+                     std::to_string(best_clearance) + " m");
+  if (!best || best_clearance < hover + 0.1) return r;
+  PlanningRequest no_refine = request;
+  no_refine.replan = true;
+  PlanningResult out = finish(no_refine, std::move(*best));
+  out.message = "evading moving obstacles";
+  out.stats.emplace_back("evade", 1.0);
+  out.stats.emplace_back("evade_clearance_ms", best_clearance);
+  return out;
 }
 
 void DepPlanner::plannerData(PlannerData& data) const {

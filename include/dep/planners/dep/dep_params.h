@@ -45,8 +45,10 @@ struct DepParams {
   double lambda0 = 0.5;        ///< goal candidates: Gain >= lambda * Gain_max, default 0.5
   double lambda_replan = 0.8;  ///< lambda when replanning around moving obstacles, default 0.8
   /// Nodes with a gain below this are never goals; when no reachable node reaches it the
-  /// exploration is complete. Default 60 weighted voxels (~ 15 surface-unknown voxels).
-  double min_goal_gain = 60.0;
+  /// exploration is complete. Default 400 weighted voxels (about 3 m^3 of unknown space, or 100
+  /// surface-unknown voxels): in the cafe, 60 left runs chasing unobservable pockets for 130-460
+  /// s after coverage stopped growing; 400 ends them within 30 s at 98.9-99.2% coverage.
+  double min_goal_gain = 400.0;
   /// Candidate paths whose intermediate nodes have stale gains are re-scored after refreshing
   /// them; this many of the best-scoring paths are refreshed, default 3.
   int rescore_top = 3;

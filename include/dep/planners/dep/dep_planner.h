@@ -87,10 +87,10 @@ class DepPlanner final : public ExplorationPlanner {
   [[nodiscard]] bool edgeUsable(NodeId from, NodeId to, bool tight);
   [[nodiscard]] EdgeState checkEdge(const Vec3& a, const Vec3& b) const;
   [[nodiscard]] Vec3 retract(const Vec3& p) const;
-  [[nodiscard]] std::vector<SearchSource> sources(const Vec3& robot_m, double now_s,
-                                                  bool tight) const;
+  [[nodiscard]] std::vector<SearchSource> sources(const Vec3& robot_m, double now_s, bool tight,
+                                                  bool dynamic) const;
   [[nodiscard]] bool startSegmentFree(const Vec3& robot_m, const Vec3& node_m, bool tight) const;
-  ShortestPathTree search(const PlanningRequest& request, bool tight);
+  ShortestPathTree search(const PlanningRequest& request, bool tight, bool dynamic = true);
   void updateGains(const ShortestPathTree& tree, double now_s, const TerminationCondition& stop);
   void evaluate(NodeId id, double now_s);
   [[nodiscard]] double distanceToLastPath(const Vec3& p) const;
@@ -100,6 +100,8 @@ class DepPlanner final : public ExplorationPlanner {
   /// not free (bare box), or a conflict with a tracked obstacle's predicted motion.
   [[nodiscard]] bool threatened(const std::vector<Pose>& waypoints,
                                 const PlanningRequest& request) const;
+  [[nodiscard]] double profileClearance(const std::vector<Pose>& waypoints,
+                                        const PlanningRequest& request) const;
   PlanningResult replan(const PlanningRequest& request);
   PlanningResult evade(const PlanningRequest& request, const ShortestPathTree& tree);
   PlanningResult finish(const PlanningRequest& request, Candidate best);
@@ -119,6 +121,7 @@ class DepPlanner final : public ExplorationPlanner {
   std::vector<Pose> last_unrefined_;
   std::vector<NodeId> last_candidates_;
   int iterations_without_new_nodes_ = 0;
+  bool flew_since_last_plan_ = true;  // a trajectory was returned since the last plan()
   DepIterationStats stats_;
 };
 
