@@ -141,6 +141,8 @@ void ObstacleTrackerParams::validate(const std::string& prefix) const {
   requireInRange(tentative_integrate_period_s, 0.0, 3600.0, p + "tentative_integrate_period_s");
   requireInRange(tentative_timeout_s, 0.0, 3600.0, p + "tentative_timeout_s");
   requireInRange(coast_timeout_s, 0.0, 3600.0, p + "coast_timeout_s");
+  requireInRange(stationary_speed_mps, 0.0, 10.0, p + "stationary_speed_mps");
+  requireInRange(stationary_timeout_s, 0.0, 3600.0, p + "stationary_timeout_s");
   requireIntInRange(seen_through_frames, 1, 10000, p + "seen_through_frames");
   requireInRange(merge_distance_m, 0.0, 10.0, p + "merge_distance_m");
   requireInRange(uncertainty_growth_mps, 0.0, 100.0, p + "uncertainty_growth_mps");
@@ -288,6 +290,23 @@ void DynamicObstacleTracker::correct(Track& t, const Measurement& m, double time
   if (!o.confirmed && o.observations >= params_.confirm_observations &&
       xyDistance(o.position_m, t.first_center_m) >= params_.confirm_travel_m) {
     o.confirmed = true;
+    t.slow_since_s = -1.0;
+  }
+  // A confirmed track that stands still for long is demoted to tentative, so its returns reach
+  // the map again (as a static obstacle) and it must travel confirm_travel_m anew to count as
+  // moving. This ends false detections on static structure that the map keeps reading as free
+  // (they came back every frame and held the planner hovering next to them), at the price of a
+  // person standing still that long being handled as static.
+  if (o.confirmed) {
+    if (std::hypot(t.fx.v, t.fy.v) >= params_.stationary_speed_mps) {
+      t.slow_since_s = -1.0;
+    } else if (t.slow_since_s < 0.0) {
+      t.slow_since_s = time_s;
+    } else if (time_s - t.slow_since_s >= params_.stationary_timeout_s) {
+      o.confirmed = false;
+      t.first_center_m = o.position_m;
+      t.slow_since_s = -1.0;
+    }
   }
   t.seen_through = 0;
   t.observed_now = true;

@@ -92,6 +92,8 @@ void visitSessionParams(P& p, F&& f) {
   f("tracker.tentative_integrate_period_s", p.tracker.tentative_integrate_period_s);
   f("tracker.tentative_timeout_s", p.tracker.tentative_timeout_s);
   f("tracker.coast_timeout_s", p.tracker.coast_timeout_s);
+  f("tracker.stationary_speed_mps", p.tracker.stationary_speed_mps);
+  f("tracker.stationary_timeout_s", p.tracker.stationary_timeout_s);
   f("tracker.seen_through_frames", p.tracker.seen_through_frames);
   f("tracker.merge_distance_m", p.tracker.merge_distance_m);
   f("tracker.uncertainty_growth_mps", p.tracker.uncertainty_growth_mps);

@@ -107,6 +107,12 @@ struct ObstacleTrackerParams {
   /// A confirmed track not observed for this long is dropped [s], default 2; until then it is
   /// predicted forward (a person who left the field of view is still somewhere).
   double coast_timeout_s = 2.0;
+  /// A confirmed track whose speed estimate stays below stationary_speed_mps [m/s] (default
+  /// 0.2) for stationary_timeout_s [s] (default 12) is demoted to tentative: its returns reach the
+  /// map again and it must move confirm_travel_m anew (ends false detections on static structure
+  /// that would otherwise hold the planner in place; a person standing that long is then static).
+  double stationary_speed_mps = 0.2;
+  double stationary_timeout_s = 12.0;
   /// A track is dropped after this many frames without an observation in which the camera saw
   /// through the centre of its predicted box (so the obstacle is not where it was predicted),
   /// default 3.
@@ -195,7 +201,8 @@ class DynamicObstacleTracker final : public ObstaclePredictor {
     int seen_through = 0;
     int full_observations = 0;  // observations not cut by the image's side or an occluder
     bool observed_now = false;
-    double integrated_s = 0.0;  // last frame whose returns were left in for integration
+    double integrated_s = 0.0;   // last frame whose returns were left in for integration
+    double slow_since_s = -1.0;  // confirmed and slower than stationary_speed_mps since then
     Aabb mask_box;
   };
   /// A frame kept for the motion evidence.
