@@ -330,20 +330,6 @@ std::vector<SearchSource> DepPlanner::sources(const Vec3& robot_m, double now_s,
       out.push_back({nb.id, nb.distance_m});
     }
   }
-  if (!out.empty() || !tight) return out;
-  // Last resort: the map around the robot has closed in (its own footprint now reads occupied
-  // or unknown, e.g. after a refined view of a wall it hovers next to). It is physically there,
-  // so let it leave along a centre line that crosses no occupied voxel to a node within d_max.
-  for (const Neighbor& nb : roadmap_.index().radius(robot_m, params_.d_max_m)) {
-    const Vec3 q = roadmap_.node(nb.id).position_m;
-    if (!tight_->isFree(q)) continue;
-    bool clear = true;
-    traverseSegment(context_.map->lattice(), robot_m, q, [&](const VoxelIndex& v) {
-      clear = context_.map->state(v) != VoxelState::kOccupied;
-      return clear;
-    });
-    if (clear) out.push_back({nb.id, nb.distance_m});
-  }
   return out;
 }
 
@@ -664,8 +650,14 @@ PlanningResult DepPlanner::plan(const PlanningRequest& request, const Terminatio
   }
   if (context_.obstacles != nullptr && !context_.obstacles->obstacles().empty())
     return evade(request, tree);
+  if (!candidates.empty()) {
+    // Goals are left but every way there fails the check of the flown profile: not complete.
+    r.status = PlanningStatus::kNoSafePath;
+    r.message = "every candidate path's flown profile leaves known free space";
+    return r;
+  }
   r.status = PlanningStatus::kComplete;
-  r.message = "no candidate path has a positive gain";
+  r.message = "no goal candidate";
   return r;
 }
 
@@ -677,11 +669,8 @@ PlanningResult DepPlanner::replan(const PlanningRequest& request) {
   ShortestPathTree tree = search(request, false);
   if (tree.size() == 0) tree = search(request, true);
   PlanningResult r;
-  if (tree.size() == 0) {
-    r.status = PlanningStatus::kNoSafePath;
-    r.message = "no roadmap node can be reached safely from the robot";
-    return r;
-  }
+  // Every way from the robot is threatened: flee (evade() searches the static map).
+  if (tree.size() == 0) return evade(request, tree);
   double max_gain = 0.0;
   for (const RoadmapNode& n : roadmap_.nodes()) {
     if (tree.reachable(n.id) && !zeroed_[static_cast<std::size_t>(n.id)])
