@@ -152,8 +152,9 @@ TEST(DepPlanner, CandidateGainsAreFreshAndTheBestRateWins) {
   EXPECT_EQ(t.waypoints.front().position_m, at.position_m);
   for (std::size_t i = 1; i + 1 < t.waypoints.size(); ++i) {
     const Vec3 d = t.waypoints[i + 1].position_m - t.waypoints[i].position_m;
-    if (std::hypot(d.x(), d.y()) > 1e-6)
+    if (std::hypot(d.x(), d.y()) > 1e-6) {
       EXPECT_NEAR(t.waypoints[i].yaw_rad, std::atan2(d.y(), d.x()), 1e-9) << i;
+    }
   }
   const RoadmapNode* goal = nullptr;
   for (const RoadmapNode& n : planner.roadmap().nodes())
@@ -189,7 +190,9 @@ TEST(DepPlanner, TerminatesAfterIterationsWithoutNewNodes) {
   for (int i = 0; i < 30 && status != PlanningStatus::kComplete; ++i) {
     status = planner.plan(requestAt(Vec3(3, 4, 1.2), 0.0, i), {}).status;
     new_nodes.push_back(planner.lastIteration().new_nodes);
-    if (status != PlanningStatus::kComplete) EXPECT_EQ(status, PlanningStatus::kTrajectory);
+    if (status != PlanningStatus::kComplete) {
+      EXPECT_EQ(status, PlanningStatus::kTrajectory);
+    }
   }
   ASSERT_EQ(status, PlanningStatus::kComplete);
   ASSERT_GE(new_nodes.size(), 4u);

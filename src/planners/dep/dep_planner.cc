@@ -26,11 +26,6 @@ double pointSegmentDistance(const Vec3& p, const Vec3& a, const Vec3& b) {
   return (a + t * ab - p).norm();
 }
 
-double distanceToBox(const Vec3& p, const Aabb& box) {
-  const Vec3 d = (box.min - p).cwiseMax(p - box.max).cwiseMax(Vec3::Zero());
-  return d.norm();
-}
-
 }  // namespace
 
 DepPlanner::DepPlanner(const DepParams& params) : params_(params) { params_.validate("dep"); }
@@ -453,32 +448,34 @@ DepPlanner::Candidate DepPlanner::makeCandidate(const ShortestPathTree& tree, No
   return c;
 }
 
-bool DepPlanner::threatened(const std::vector<Pose>& waypoints,
-                            const PlanningRequest& request) const {
+TrajectoryProfile DepPlanner::flownProfile(const std::vector<Pose>& waypoints,
+                                           const PlanningRequest& request) const {
+  // What the vehicle will fly from its current state (waypoints.front() is the robot itself);
+  // a single waypoint is staying put (braking if moving).
   MotionState start;
   start.position_m = request.current.position_m;
   start.velocity_mps = request.velocity_mps;
   start.yaw_rad = request.current.yaw_rad;
   const std::vector<Pose> rest(waypoints.begin() + 1, waypoints.end());
-  const TrajectoryProfile profile =
-      TrajectoryProfile::fromWaypoints(context_.robot, params_.motion, start, rest);
+  return rest.empty()
+             ? TrajectoryProfile::brake(context_.robot, params_.motion, start)
+             : TrajectoryProfile::fromWaypoints(context_.robot, params_.motion, start, rest);
+}
+
+bool DepPlanner::threatened(const std::vector<Pose>& waypoints,
+                            const PlanningRequest& request) const {
+  const Vec3 start = request.current.position_m;
+  const TrajectoryProfile profile = flownProfile(waypoints, request);
   // The vehicle flies the blended profile, not the polyline: in flight it first runs on along
   // its current direction (the lead-in), which no segment check covered. Sample it (at most
   // 5 cm apart) against the bare robot box, skipping the robot's own surroundings.
   const double dt = 0.05 / context_.robot.max_speed_mps;
   for (double t = 0.0; t <= profile.duration_s() + dt; t += dt) {
     const Vec3 p = profile.sample(t).position_m;
-    if ((p - start.position_m).norm() < 0.3) continue;
+    if ((p - start).norm() < 0.3) continue;
     if (!tight_->isFree(p)) {
-      context_.log.debug("dep: profile sample not free at t=" + std::to_string(t) + " (" +
-                         std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " +
-                         std::to_string(p.z()) + "), " + std::to_string(rest.size()) +
-                         " waypoints, first (" + std::to_string(rest.front().position_m.x()) +
-                         ", " + std::to_string(rest.front().position_m.y()) + ", " +
-                         std::to_string(rest.front().position_m.z()) + ") from (" +
-                         std::to_string(start.position_m.x()) + ", " +
-                         std::to_string(start.position_m.y()) + ", " +
-                         std::to_string(start.position_m.z()) + ")");
+      context_.log.debug("dep: flown profile leaves free space at t = " + std::to_string(t) +
+                         " s; path rejected");
       return true;
     }
   }
@@ -702,27 +699,19 @@ double DepPlanner::profileClearance(const std::vector<Pose>& waypoints,
   // leaves free space. The smallest gap alone is no ranking (the predicted boxes grow over the
   // horizon until every option touches one), nor is the time of the first conflict (an obstacle
   // already within the margin makes it zero for every option, moving away or not).
-  MotionState start;
-  start.position_m = request.current.position_m;
-  start.velocity_mps = request.velocity_mps;
-  start.yaw_rad = request.current.yaw_rad;
-  const std::vector<Pose> rest(waypoints.begin() + 1, waypoints.end());
-  const TrajectoryProfile profile =
-      rest.empty() ? TrajectoryProfile::brake(context_.robot, params_.motion, start)
-                   : TrajectoryProfile::fromWaypoints(context_.robot, params_.motion, start, rest);
+  const Vec3 start = request.current.position_m;
+  const TrajectoryProfile profile = flownProfile(waypoints, request);
   const Vec3 half = context_.collision->halfExtent_m() + Vec3::Constant(params_.threat.margin_m);
   const double now = request.time_s;
   const double dt = params_.threat.step_s;
   double score = 0.0;
   for (double t = 0.0; t <= params_.threat.horizon_s + 1e-9; t += dt) {
     const Vec3 p = profile.sample(t).position_m;
-    if ((p - start.position_m).norm() >= 0.3 && !tight_->isFree(p)) return -kInf;
+    if ((p - start).norm() >= 0.3 && !tight_->isFree(p)) return -kInf;
     const Aabb robot{p - half, p + half};
     double gap_now = 1.0;
     for (const TrackedObstacle& o : context_.obstacles->obstacles()) {
-      const Aabb box = context_.obstacles->predictBox(o, now + t);
-      const Vec3 gap = (box.min - robot.max).cwiseMax(robot.min - box.max).cwiseMax(Vec3::Zero());
-      gap_now = std::min(gap_now, gap.norm());
+      gap_now = std::min(gap_now, robot.distance(context_.obstacles->predictBox(o, now + t)));
     }
     score += gap_now * dt;
   }

@@ -100,6 +100,8 @@ class DepPlanner final : public ExplorationPlanner {
   /// not free (bare box), or a conflict with a tracked obstacle's predicted motion.
   [[nodiscard]] bool threatened(const std::vector<Pose>& waypoints,
                                 const PlanningRequest& request) const;
+  [[nodiscard]] TrajectoryProfile flownProfile(const std::vector<Pose>& waypoints,
+                                               const PlanningRequest& request) const;
   [[nodiscard]] double profileClearance(const std::vector<Pose>& waypoints,
                                         const PlanningRequest& request) const;
   PlanningResult replan(const PlanningRequest& request);
