@@ -132,6 +132,44 @@ struct ObstacleTrackerParams {
   void validate(const std::string& prefix = "tracker") const;
 };
 
+/// Calls f(name, field) for every ObstacleTrackerParams field, in declaration order, so a
+/// params file can set each one as "tracker.<name>" (keep it next to the struct: one list).
+template <typename P, typename F>
+void forEachTrackerField(P& p, F&& f) {
+  f("sample_width_px", p.sample_width_px);
+  f("free_observations", p.free_observations);
+  f("clearance_voxels", p.clearance_voxels);
+  f("unknown_clearance_m", p.unknown_clearance_m);
+  f("motion_reference_s", p.motion_reference_s);
+  f("motion_margin_m", p.motion_margin_m);
+  f("floor_clearance_m", p.floor_clearance_m);
+  f("static_probability", p.static_probability);
+  f("cluster_gap_m", p.cluster_gap_m);
+  f("min_cluster_points", p.min_cluster_points);
+  f("gate_m", p.gate_m);
+  f("gate_margin_m", p.gate_margin_m);
+  f("min_footprint_m", p.min_footprint_m);
+  f("max_footprint_m", p.max_footprint_m);
+  f("top_margin_m", p.top_margin_m);
+  f("extent_smoothing", p.extent_smoothing);
+  f("mask_margin_m", p.mask_margin_m);
+  f("measurement_stddev_m", p.measurement_stddev_m);
+  f("process_accel_mps2", p.process_accel_mps2);
+  f("initial_speed_stddev_mps", p.initial_speed_stddev_mps);
+  f("max_speed_mps", p.max_speed_mps);
+  f("confirm_observations", p.confirm_observations);
+  f("confirm_travel_m", p.confirm_travel_m);
+  f("tentative_integrate_period_s", p.tentative_integrate_period_s);
+  f("tentative_timeout_s", p.tentative_timeout_s);
+  f("coast_timeout_s", p.coast_timeout_s);
+  f("stationary_speed_mps", p.stationary_speed_mps);
+  f("stationary_timeout_s", p.stationary_timeout_s);
+  f("seen_through_frames", p.seen_through_frames);
+  f("merge_distance_m", p.merge_distance_m);
+  f("uncertainty_growth_mps", p.uncertainty_growth_mps);
+  f("max_uncertainty_growth_m", p.max_uncertainty_growth_m);
+}
+
 /// Per-frame figures of the tracker, for metrics and tests.
 struct TrackerFrameStats {
   int dynamic_points = 0;  ///< depth returns classified as belonging to moving obstacles
