@@ -37,6 +37,10 @@ double ShortestPathTree::distance_m(NodeId id) const {
   return reachable(id) ? distance_m_[static_cast<std::size_t>(id)] : kInf;
 }
 
+double ShortestPathTree::cost(NodeId id) const {
+  return reachable(id) ? cost_[static_cast<std::size_t>(id)] : kInf;
+}
+
 std::optional<NodeId> ShortestPathTree::parent(NodeId id) const {
   if (!reachable(id)) return std::nullopt;
   const NodeId p = parent_[static_cast<std::size_t>(id)];
@@ -65,12 +69,13 @@ ShortestPathTree dijkstra(const Roadmap& roadmap, NodeId start, const EdgeFilter
 }
 
 ShortestPathTree dijkstraFrom(const Roadmap& roadmap, const std::vector<SearchSource>& sources,
-                              const TimedEdgeFilter& filter) {
+                              const TimedEdgeFilter& filter, const EdgeCost& cost) {
   if (sources.empty()) throw std::invalid_argument("graph search: no source");
   const std::size_t n = roadmap.nodeCount();
   ShortestPathTree tree;
   tree.start_ = sources.front().node;
   tree.distance_m_.assign(n, kInf);
+  tree.cost_.assign(n, kInf);
   tree.parent_.resize(n);
   for (std::size_t i = 0; i < n; ++i) tree.parent_[i] = static_cast<NodeId>(i);
   std::vector<char> settled(n, 0);
@@ -79,9 +84,10 @@ ShortestPathTree dijkstraFrom(const Roadmap& roadmap, const std::vector<SearchSo
     checkNode(roadmap, s.node);
     if (!(s.offset_m >= 0.0) || !std::isfinite(s.offset_m))
       throw std::invalid_argument("graph search: source offset must be finite and >= 0");
-    auto& d = tree.distance_m_[static_cast<std::size_t>(s.node)];
-    if (s.offset_m < d) {
-      d = s.offset_m;
+    const auto i = static_cast<std::size_t>(s.node);
+    if (s.offset_m < tree.cost_[i]) {
+      tree.cost_[i] = s.offset_m;
+      tree.distance_m_[i] = s.offset_m;
       open.push({s.offset_m, s.node});
     }
   }
@@ -94,12 +100,20 @@ ShortestPathTree dijkstraFrom(const Roadmap& roadmap, const std::vector<SearchSo
     for (const RoadmapEdge& e : roadmap.neighbours(top.id)) {
       const auto v = static_cast<std::size_t>(e.to);
       if (settled[v]) continue;
-      const double d = top.key + e.length_m;
-      if (d >= tree.distance_m_[v]) continue;
-      if (filter && !filter(top.id, e.to, e.length_m, top.key)) continue;
-      tree.distance_m_[v] = d;
+      double edge_cost = e.length_m;
+      if (cost) {
+        edge_cost = cost(top.id, e.to, e.length_m);
+        if (!(edge_cost >= 0.0) || !std::isfinite(edge_cost))
+          throw std::invalid_argument("graph search: edge cost must be finite and >= 0");
+      }
+      const double c = top.key + edge_cost;
+      if (c >= tree.cost_[v]) continue;
+      const double from_distance = tree.distance_m_[u];
+      if (filter && !filter(top.id, e.to, e.length_m, from_distance)) continue;
+      tree.cost_[v] = c;
+      tree.distance_m_[v] = from_distance + e.length_m;
       tree.parent_[v] = top.id;
-      open.push({d, e.to});
+      open.push({c, e.to});
     }
   }
   return tree;

@@ -3,11 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 #include <map>
 #include <set>
 #include <stdexcept>
 #include <utility>
+#include <vector>
 
 #include "dep/core/rng.h"
 #include "dep/planning/graph_search.h"
@@ -282,6 +284,62 @@ TEST(GraphSearch, MultiSourceDijkstraMatchesFloydWarshallWithOffsets) {
   }
   EXPECT_THROW((void)dijkstraFrom(randomGraph(rng, 3, 1.0), {}), std::invalid_argument);
   EXPECT_THROW((void)dijkstraFrom(randomGraph(rng, 3, 1.0), {{0, -1.0}}), std::invalid_argument);
+}
+
+TEST(GraphSearch, EdgeCostsOrderTheSearchAndDistancesStayMetric) {
+  // Oracle: Floyd-Warshall on the costs; the tree's distance is the metric length of the path it
+  // returns, and the filter sees metric lengths too.
+  Rng rng(33);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Roadmap rm = randomGraph(rng, 30, 0.12);
+    const auto factor = [&](NodeId from, NodeId to) {
+      return 1.0 + 3.0 * std::fabs(std::sin(1.7 * from + 0.3 * to));  // asymmetric, in [1, 4]
+    };
+    const std::size_t n = rm.nodeCount();
+    std::vector<std::vector<double>> fw(n, std::vector<double>(n, kInf));
+    for (std::size_t i = 0; i < n; ++i) {
+      fw[i][i] = 0.0;
+      for (const RoadmapEdge& e : rm.neighbours(static_cast<NodeId>(i)))
+        fw[i][static_cast<std::size_t>(e.to)] = e.length_m * factor(static_cast<NodeId>(i), e.to);
+    }
+    for (std::size_t k = 0; k < n; ++k)
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = 0; j < n; ++j) fw[i][j] = std::min(fw[i][j], fw[i][k] + fw[k][j]);
+    const auto start = static_cast<NodeId>(rng.uniformIndex(30));
+    std::vector<std::pair<NodeId, double>> seen_from;  // (from, from_distance_m) per call
+    const ShortestPathTree tree = dijkstraFrom(
+        rm, {{start, 0.5}},
+        [&](NodeId from, NodeId, double, double from_distance_m) {
+          seen_from.emplace_back(from, from_distance_m);
+          return true;
+        },
+        [&](NodeId from, NodeId to, double length_m) { return length_m * factor(from, to); });
+    for (const auto& [from, d] : seen_from) EXPECT_NEAR(d, tree.distance_m(from), 1e-9);
+    for (NodeId v = 0; v < 30; ++v) {
+      const double expected = fw[static_cast<std::size_t>(start)][static_cast<std::size_t>(v)];
+      if (expected == kInf) {
+        EXPECT_FALSE(tree.reachable(v));
+        continue;
+      }
+      ASSERT_TRUE(tree.reachable(v));
+      EXPECT_NEAR(tree.cost(v), 0.5 + expected, 1e-9);
+      const std::vector<NodeId> path = tree.pathTo(v);
+      double len = 0.0, cost = 0.0;
+      for (std::size_t i = 1; i < path.size(); ++i) {
+        const double l = (rm.node(path[i]).position_m - rm.node(path[i - 1]).position_m).norm();
+        len += l;
+        cost += l * factor(path[i - 1], path[i]);
+      }
+      EXPECT_NEAR(cost, expected, 1e-9);
+      EXPECT_NEAR(tree.distance_m(v), 0.5 + len, 1e-9);
+    }
+  }
+  const Roadmap rm = randomGraph(rng, 5, 1.0);
+  EXPECT_THROW((void)dijkstraFrom(rm, {{0, 0.0}}, {}, [](NodeId, NodeId, double) { return -1.0; }),
+               std::invalid_argument);
+  EXPECT_THROW(
+      (void)dijkstraFrom(rm, {{0, 0.0}}, {}, [](NodeId, NodeId, double) { return std::nan(""); }),
+      std::invalid_argument);
 }
 
 }  // namespace

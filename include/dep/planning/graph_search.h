@@ -21,6 +21,11 @@ using EdgeFilter = std::function<bool(NodeId from, NodeId to, double length_m)>;
 using TimedEdgeFilter =
     std::function<bool(NodeId from, NodeId to, double length_m, double from_distance_m)>;
 
+/// The cost of traversing the edge from `from` to `to` (of length `length_m`): finite and >= 0.
+/// An empty function makes the cost the length. Searches order by cost and still report the
+/// metric length of the cheapest path.
+using EdgeCost = std::function<double(NodeId from, NodeId to, double length_m)>;
+
 /// A start of a multi-source search: a node and the distance already travelled to reach it.
 struct SearchSource {
   NodeId node = 0;
@@ -39,8 +44,12 @@ class ShortestPathTree {
   [[nodiscard]] std::size_t size() const { return distance_m_.size(); }
   /// True if `id` is reachable from the start (false for an id outside the tree).
   [[nodiscard]] bool reachable(NodeId id) const;
-  /// Shortest path length from the start [m]; +infinity if unreachable or unknown.
+  /// Length of the cheapest path from the start [m] (the shortest one when the search had no
+  /// edge cost); +infinity if unreachable or unknown.
   [[nodiscard]] double distance_m(NodeId id) const;
+  /// Cost of the cheapest path from the start (its length when the search had no edge cost);
+  /// +infinity if unreachable or unknown.
+  [[nodiscard]] double cost(NodeId id) const;
   /// The predecessor of `id` on its shortest path; nothing for sources and unreachable nodes.
   [[nodiscard]] std::optional<NodeId> parent(NodeId id) const;
   /// The nodes from the start (the source the path begins at) to `goal` (both included); empty if
@@ -51,9 +60,10 @@ class ShortestPathTree {
 
  private:
   friend ShortestPathTree dijkstraFrom(const Roadmap&, const std::vector<SearchSource>&,
-                                       const TimedEdgeFilter&);
+                                       const TimedEdgeFilter&, const EdgeCost&);
   NodeId start_ = 0;
   std::vector<double> distance_m_;
+  std::vector<double> cost_;
   std::vector<NodeId> parent_;  // the node itself for sources and unreachable nodes
 };
 
@@ -64,12 +74,15 @@ class ShortestPathTree {
                                         const EdgeFilter& filter = {});
 
 /// Dijkstra from several sources at once, each starting at its offset (a virtual start joined to
-/// every source), over the edges `filter` allows. Deterministic (ties by node id). Throws
-/// std::out_of_range for an unknown source, std::invalid_argument for no source or a negative or
-/// non-finite offset. O((V + E) log V).
+/// every source; offsets count as both length and cost), over the edges `filter` allows, ordered
+/// by `cost` (the length if empty). The filter's from_distance_m is the metric length of the
+/// cheapest path to `from`. Deterministic (ties by node id). Throws std::out_of_range for an
+/// unknown source, std::invalid_argument for no source, a negative or non-finite offset, or an
+/// edge cost that is negative or not finite. O((V + E) log V).
 [[nodiscard]] ShortestPathTree dijkstraFrom(const Roadmap& roadmap,
                                             const std::vector<SearchSource>& sources,
-                                            const TimedEdgeFilter& filter = {});
+                                            const TimedEdgeFilter& filter = {},
+                                            const EdgeCost& cost = {});
 
 /// A path through the roadmap.
 struct GraphPath {
