@@ -31,6 +31,9 @@ constexpr double kPartialNoiseFactor = 3.0;
 
 // Points closer than this along a camera's axis are not compared with its frame.
 constexpr double kMinDepth_m = 0.05;
+// Returns on surfaces seen at more than ~75 deg from their normal (cosine below this) are not
+// map evidence: grazing rays are what frees partly filled voxels of walls.
+constexpr double kGrazingCos = 0.26;
 // The motion margin is at least this many depth-noise standard deviations.
 constexpr double kNoiseMarginFactor = 5.0;
 
@@ -81,6 +84,63 @@ bool clearAround(const OccupancyMap& map, const Vec3& p, const VoxelIndex& c, in
   return true;
 }
 
+// True if the map knows the space behind return `p` (along unit direction `dir`, into the surface)
+// to be free for `depth_m`, sampled every `step_m`. A surface in a partly filled voxel (a wall face
+// in the middle of a voxel, seen at a grazing angle, has its voxel freed by the rays through its
+// empty part) has its own solid, never observed interior behind it; a person standing in known free
+// space has the free space they walked into.
+bool freeBehind(const OccupancyMap& map, const Vec3& p, const Vec3& dir, double depth_m,
+                double step_m) {
+  for (double s = step_m; s <= depth_m + 1e-9; s += step_m) {
+    if (map.state(Vec3(p + s * dir)) != VoxelState::kFree) return false;
+  }
+  return true;
+}
+
+// The direction into the surface at the return of pixel (u, v) (world point p): minus its normal,
+// estimated from the neighbouring pixels' returns (central differences, one-sided across a depth
+// jump or at the image's border) and turned away from the camera. False where the return cannot
+// serve as map evidence: in some image direction neither neighbour continues the surface
+// (something about a pixel wide, or a surface so oblique that neighbouring returns jump in depth),
+// or the surface is seen at a grazing angle (cosine below kGrazingCos).
+bool surfaceInto(const DepthImage& image, const CameraModel& camera, const Mat3& R, int u, int v,
+                 const Vec3& p, const Vec3& origin, Vec3& into) {
+  const double d0 = image.at(u, v);
+  const Vec3 c = d0 * camera.pixelRay(u, v);
+  auto continues = [&](int uu, int vv) {
+    if (uu < 0 || vv < 0 || uu >= image.width || vv >= image.height) return false;
+    const float d = image.at(uu, vv);
+    return d > 0.0f && std::isfinite(d) &&
+           std::abs(static_cast<double>(d) - d0) <= kOcclusionJump_m;
+  };
+  // Returns a Vec3, not an Eigen expression: that would refer to pixelRay()'s dead temporary.
+  auto at = [&](int uu, int vv) -> Vec3 {
+    return static_cast<double>(image.at(uu, vv)) * camera.pixelRay(uu, vv);
+  };
+  auto difference = [&](int du, int dv, Vec3& out) {
+    const bool lo = continues(u - du, v - dv);
+    const bool hi = continues(u + du, v + dv);
+    if (lo && hi) {
+      out = at(u + du, v + dv) - at(u - du, v - dv);
+    } else if (hi) {
+      out = at(u + du, v + dv) - c;
+    } else if (lo) {
+      out = c - at(u - du, v - dv);
+    } else {
+      return false;
+    }
+    return true;
+  };
+  Vec3 du_vec, dv_vec;
+  if (!difference(1, 0, du_vec) || !difference(0, 1, dv_vec)) return false;
+  Vec3 n = R * du_vec.cross(dv_vec);
+  if (!(n.norm() > 1e-12)) return false;
+  n.normalize();
+  const Vec3 ray = (p - origin).normalized();
+  into = n.dot(ray) >= 0.0 ? n : Vec3(-n);
+  return into.dot(ray) >= kGrazingCos;
+}
+
 // True if frames of both cameras can be compared pixel for pixel.
 bool sameGeometry(const CameraParams& a, const CameraParams& b) {
   return a.width_px == b.width_px && a.height_px == b.height_px && a.hfov_deg == b.hfov_deg &&
@@ -108,6 +168,7 @@ void ObstacleTrackerParams::validate(const std::string& prefix) const {
   requireInRange(motion_reference_s, 0.01, 10.0, p + "motion_reference_s");
   requireInRange(motion_margin_m, 0.0, 10.0, p + "motion_margin_m");
   requireInRange(unknown_clearance_m, 0.0, 10.0, p + "unknown_clearance_m");
+  requireInRange(free_behind_m, 0.0, 10.0, p + "free_behind_m");
   requireInRange(floor_clearance_m, 0.0, 10.0, p + "floor_clearance_m");
   requireFinite(static_probability, p + "static_probability");
   if (!(static_probability > 0.5 && static_probability < 1.0)) {
@@ -138,6 +199,8 @@ void ObstacleTrackerParams::validate(const std::string& prefix) const {
   requirePositive(max_speed_mps, p + "max_speed_mps");
   requireIntInRange(confirm_observations, 1, 10000, p + "confirm_observations");
   requireInRange(confirm_travel_m, 0.0, 100.0, p + "confirm_travel_m");
+  requireInRange(min_top_m, 0.0, 100.0, p + "min_top_m");
+  requireInRange(min_height_span_m, 0.0, 100.0, p + "min_height_span_m");
   requireInRange(tentative_integrate_period_s, 0.0, 3600.0, p + "tentative_integrate_period_s");
   requireInRange(tentative_timeout_s, 0.0, 3600.0, p + "tentative_timeout_s");
   requireInRange(coast_timeout_s, 0.0, 3600.0, p + "coast_timeout_s");
@@ -184,12 +247,17 @@ bool DynamicObstacleTracker::measure(Measurement& m, const FrameInfo& f) const {
   const double top_z = f.top_z;
   Aabb seen;
   bool touches_top = false;
+  bool touches_bottom = false;
   m.partial = false;
   for (const int i : m.points) {
     seen.extend(points_[i].p_m);
     touches_top = touches_top || points_[i].v == f.first_v;
+    touches_bottom = touches_bottom || points_[i].v == f.last_v;
     m.partial = m.partial || points_[i].cut;
   }
+  m.person_like =
+      (touches_top || seen.max.z() >= floor_z + params_.min_top_m) &&
+      (touches_top || touches_bottom || seen.max.z() - seen.min.z() >= params_.min_height_span_m);
   Vec3 lo = seen.min;
   Vec3 hi = seen.max;
   // The camera sees the near faces only: extend a short side away from the camera.
@@ -287,7 +355,8 @@ void DynamicObstacleTracker::correct(Track& t, const Measurement& m, double time
   o.stamp_s = time_s;
   ++o.observations;
   if (!m.partial) ++t.full_observations;
-  if (!o.confirmed && o.observations >= params_.confirm_observations &&
+  if (m.person_like) ++t.person_observations;
+  if (!o.confirmed && o.observations >= params_.confirm_observations && t.person_observations > 0 &&
       xyDistance(o.position_m, t.first_center_m) >= params_.confirm_travel_m) {
     o.confirmed = true;
     t.slow_since_s = -1.0;
@@ -382,6 +451,7 @@ TrackerFrameStats DynamicObstacleTracker::update(const DepthImage& image, const 
 
   const int stride =
       std::max(1, static_cast<int>(std::lround(static_cast<double>(w) / params_.sample_width_px)));
+  const double behind_step = 0.25 * map.resolution();
   const int offset = stride / 2;
   FrameInfo frame;
   frame.camera_m = origin;
@@ -390,6 +460,7 @@ TrackerFrameStats DynamicObstacleTracker::update(const DepthImage& image, const 
   frame.first_u = offset;
   frame.last_u = offset + (w - 1 - offset) / stride * stride;
   frame.first_v = offset;
+  frame.last_v = offset + (h - 1 - offset) / stride * stride;
 
   // Where the live tracks may be now: returns inside these boxes belong to them.
   struct Gate {
@@ -424,11 +495,28 @@ TrackerFrameStats DynamicObstacleTracker::update(const DepthImage& image, const 
       if (pc.squaredNorm() > range2) continue;
       const Vec3 p = R * pc + origin;
       if (p.z() < z_min) continue;
-      const VoxelIndex idx = lattice.indexOf(p);
+      const VoxelIndex idx =
+          lattice.indexOf(p + (OccupancyMap::kSurfaceBias_m / pc.norm()) * (p - origin));
       const VoxelState st = map.state(idx);
+      // Known free space behind the return (see free_behind_m); evaluated only when needed.
+      auto backed = [&] {
+        if (params_.free_behind_m <= 0.0) return true;
+        const Vec3 ray = p - origin;
+        for (int a = 0; a < 3; ++a) {
+          if (ray[a] == 0.0) continue;
+          VoxelIndex n = idx;
+          n[a] += ray[a] > 0.0 ? 1 : -1;
+          if (map.state(n) == VoxelState::kUnknown) return false;
+        }
+        // Oblique views are what free partly filled voxels of walls: not evidence.
+        Vec3 into;
+        if (!surfaceInto(image, camera, R, u, v, p, origin, into)) return false;
+        return freeBehind(map, p, into, params_.free_behind_m, behind_step);
+      };
       bool dynamic =
           st == VoxelState::kFree && map.logOdds(idx) <= free_max &&
-          clearAround(map, p, idx, params_.clearance_voxels, params_.unknown_clearance_m);
+          clearAround(map, p, idx, params_.clearance_voxels, params_.unknown_clearance_m) &&
+          backed();
       if (!dynamic && reference != nullptr &&
           (st != VoxelState::kOccupied || map.logOdds(idx) < static_min)) {
         dynamic = seenThroughBefore(*reference, camera, p);
@@ -437,7 +525,7 @@ TrackerFrameStats DynamicObstacleTracker::update(const DepthImage& image, const 
         if (!gates[g].box.contains(p)) continue;
         dynamic = gates[g].confirmed
                       ? (st != VoxelState::kOccupied || map.logOdds(idx) < static_min)
-                      : st == VoxelState::kFree;
+                      : st == VoxelState::kFree && backed();
       }
       if (!dynamic) continue;
       // Cut at the image's side or by something in front, next to it in the image.
@@ -611,7 +699,9 @@ TrackerFrameStats DynamicObstacleTracker::update(const DepthImage& image, const 
     t.obs.first_seen_s = now;
     t.obs.observations = 1;
     t.full_observations = m.partial ? 0 : 1;
-    t.obs.confirmed = params_.confirm_observations <= 1 && params_.confirm_travel_m <= 0.0;
+    t.person_observations = m.person_like ? 1 : 0;
+    t.obs.confirmed = params_.confirm_observations <= 1 && params_.confirm_travel_m <= 0.0 &&
+                      t.person_observations > 0;
     const double r = params_.measurement_stddev_m * params_.measurement_stddev_m;
     const double s = params_.initial_speed_stddev_mps * params_.initial_speed_stddev_mps;
     t.fx = {m.center_m.x(), 0.0, r, 0.0, s};
@@ -686,10 +776,12 @@ TrackerFrameStats DynamicObstacleTracker::update(const DepthImage& image, const 
         if (dynamic_mask[k]) continue;
         const float d = image.depth_m[k];
         if (!(d > 0.0f) || !std::isfinite(d)) continue;
-        const Vec3 p = R * (static_cast<double>(d) * camera.pixelRay(u, v)) + origin;
+        const Vec3 pc = static_cast<double>(d) * camera.pixelRay(u, v);
+        const Vec3 p = R * pc + origin;
         if (!box.contains(p)) continue;
         // Static structure inside the box stays in the map.
-        const VoxelIndex idx = lattice.indexOf(p);
+        const VoxelIndex idx =
+            lattice.indexOf(p + (OccupancyMap::kSurfaceBias_m / pc.norm()) * (p - origin));
         if (map.state(idx) == VoxelState::kOccupied && map.logOdds(idx) >= static_min) continue;
         dynamic_mask[k] = 1;
         ++stats.masked_pixels;
@@ -715,6 +807,12 @@ TrackerFrameStats DynamicObstacleTracker::update(const DepthImage& image, const 
     history_.pop_front();
   }
 
+  for (Track& t : tracks_) {
+    if (t.obs.confirmed && !t.ever_confirmed) {
+      t.ever_confirmed = true;
+      ++confirmed_track_count_;
+    }
+  }
   publish();
   stats.tracks = static_cast<int>(all_.size());
   stats.confirmed = static_cast<int>(confirmed_.size());

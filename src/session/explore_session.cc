@@ -24,6 +24,13 @@ constexpr double kTimeEps = 1e-9;
 // window before a contact in which such a match counts as "tracked before" [s].
 constexpr double kTrackMatchDistance_m = 1.0;
 constexpr double kTrackedBeforeWindow_s = 3.0;
+// A walker is in view when at least kSightingMinSamples returns of a grid of
+// kSightingSampleColumns columns lie in its box grown by kSightingBoxMargin_m; a sighting ends
+// untracked when it has been out of view for kSightingEnd_s [s].
+constexpr int kSightingSampleColumns = 40;
+constexpr int kSightingMinSamples = 6;
+constexpr double kSightingBoxMargin_m = 0.05;
+constexpr double kSightingEnd_s = 1.0;
 // A trajectory whose first waypoint is farther than this from the vehicle was planned from where
 // the vehicle was when the (charged) computation started [m].
 constexpr double kStartTolerance_m = 1e-3;
@@ -278,10 +285,32 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
   // Per walker: the last frame time a confirmed track matched it, and that track's first sighting.
   std::vector<std::optional<double>> last_tracked_s(walkers.size());
   std::vector<std::optional<double>> track_first_seen_s(walkers.size());
+  // Per walker (evaluation): the open sighting (in view while untracked) and when it was last seen.
+  std::vector<std::optional<double>> sighting_since_s(walkers.size());
+  std::vector<double> last_in_view_s(walkers.size(), -1.0);
+  std::vector<int> walker_samples(walkers.size());
+  std::vector<bool> tracked_now(walkers.size());
+  std::vector<int> confirmed_ids;  // ids of confirmed tracks already counted, sorted
 
   MapUpdate update;
   std::vector<std::uint8_t> dynamic_mask;
   auto processFrame = [&](DepthImage& frame) {
+    // Evaluation only (simulator truth): how many sampled returns of the raw frame hit each walker.
+    if (!walkers.empty()) {
+      std::fill(walker_samples.begin(), walker_samples.end(), 0);
+      const Isometry3 T_wc = camera.cameraToWorld(frame.body_pose);
+      const int stride = std::max(1, camera.width() / kSightingSampleColumns);
+      for (int v = stride / 2; v < camera.height(); v += stride) {
+        for (int u = stride / 2; u < camera.width(); u += stride) {
+          const float d = frame.at(u, v);
+          if (!(d > 0.0f) || !std::isfinite(d)) continue;
+          const Vec3 p = T_wc * (static_cast<double>(d) * camera.pixelRay(u, v));
+          for (std::size_t w = 0; w < walkers.size(); ++w) {
+            if (walkers[w].box().inflated(kSightingBoxMargin_m).contains(p)) ++walker_samples[w];
+          }
+        }
+      }
+    }
     CpuStopwatch sw;
     tracker.update(frame, camera, map, dynamic_mask);
     ex.tracker_cpu_s += sw.elapsed_s();
@@ -300,18 +329,55 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
     rec.coverage.push_back({sim.now_s(), coverage.coverage(), map.knownVolume_m3()});
     ++rec.frames;
     // Evaluation only (simulator truth): which walkers the tracker is following now.
+    const double now = sim.now_s();
     for (std::size_t w = 0; w < walkers.size(); ++w) {
       const Aabb box = walkers[w].box();
       double best = std::numeric_limits<double>::infinity();
+      tracked_now[w] = false;
       for (const TrackedObstacle& o : tracker.obstacles()) {
         const double d = distanceToBox(o.position_m, box);
         if (d <= kTrackMatchDistance_m && d < best) {
           best = d;
-          last_tracked_s[w] = sim.now_s();
+          last_tracked_s[w] = now;
           track_first_seen_s[w] = o.first_seen_s;
+          tracked_now[w] = true;
         }
       }
+      // Sightings: from the first frame the walker is in view untracked until a track matches.
+      const bool in_view = walker_samples[w] >= kSightingMinSamples;
+      if (in_view) last_in_view_s[w] = now;
+      if (sighting_since_s[w] && tracked_now[w]) {
+        ex.detection_delay_s.push_back(now - *sighting_since_s[w]);
+        sighting_since_s[w].reset();
+      } else if (sighting_since_s[w] && now - last_in_view_s[w] > kSightingEnd_s + kTimeEps) {
+        ++ex.missed_sightings;
+        sighting_since_s[w].reset();
+      } else if (!sighting_since_s[w] && in_view && !tracked_now[w]) {
+        sighting_since_s[w] = now;
+      }
     }
+    // Tracks confirmed for the first time: false detections if no walker is near (truth).
+    for (const TrackedObstacle& o : tracker.obstacles()) {
+      const auto it = std::lower_bound(confirmed_ids.begin(), confirmed_ids.end(), o.id);
+      if (it != confirmed_ids.end() && *it == o.id) continue;
+      confirmed_ids.insert(it, o.id);
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const Walker& walker : walkers) {
+        nearest = std::min(nearest, distanceToBox(o.position_m, walker.box()));
+      }
+      const bool false_detection = nearest > kTrackMatchDistance_m;
+      if (false_detection) ++ex.false_confirmed_tracks;
+      char buf[256];
+      std::snprintf(buf, sizeof(buf),
+                    "tracker: track %d confirmed at t=%.2f s, (%.2f, %.2f, %.2f) m, half extent "
+                    "(%.2f, %.2f, %.2f) m, speed %.2f m/s, first seen %.2f s, %d observations%s",
+                    o.id, now, o.position_m.x(), o.position_m.y(), o.position_m.z(),
+                    o.half_extent_m.x(), o.half_extent_m.y(), o.half_extent_m.z(),
+                    o.velocity_mps.norm(), o.first_seen_s, o.observations,
+                    false_detection ? " (no walker within 1 m: false detection)" : "");
+      options.log.debug(buf);
+    }
+    ex.confirmed_tracks = tracker.confirmedTrackCount();
   };
 
   struct Pending {

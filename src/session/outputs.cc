@@ -101,6 +101,11 @@ void addExploreMetrics(const ExploreRecord& e, Json& j) {
     causes.push_back(cj);
   }
   j["dynamic_collision_causes"] = causes;
+  j["tracker"] = {{"confirmed_tracks", e.confirmed_tracks},
+                  {"false_confirmed_tracks", e.false_confirmed_tracks},
+                  {"walker_sightings", e.detection_delay_s.size() + e.missed_sightings},
+                  {"missed_sightings", e.missed_sightings},
+                  {"detection_delay_s", summaryJson(e.detection_delay_s, 1.0, false, true, true)}};
 }
 
 }  // namespace

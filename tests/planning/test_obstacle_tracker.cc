@@ -308,6 +308,104 @@ INSTANTIATE_TEST_SUITE_P(Sensors, StaticSceneTest,
                          ::testing::Values(Sensor::kDefault, Sensor::kPaper, Sensor::kNoisy),
                          [](const auto& param_info) { return sensorName(param_info.param); });
 
+// What made closed-loop explorations of the static scenarios confirm tracks (cafe, maze, office):
+// surfaces the map reads as free. A partition 0.2 m thick centred on a voxel face (both faces in
+// the middle of voxels, which grazing views free), a counter whose side lies on a voxel face, a
+// chair on 4 cm legs and a ceiling on the grid's top. The drone flies along the partition at
+// grazing angles, turns and comes back past the counter and the chair.
+Scenario partlyFilledRoom() {
+  Scenario s = room(0.0, 10.0, 0.0, 8.0);
+  TriangleMesh& m = s.world.static_mesh;
+  addBox(&m, Aabb(Vec3(2.0, 3.9, 0.0), Vec3(8.0, 4.1, 3.0)));      // partition, faces mid-voxel
+  addBox(&m, Aabb(Vec3(6.0, 5.6, 0.0), Vec3(6.6, 7.4, 1.05)));     // counter, faces on voxel faces
+  addBox(&m, Aabb(Vec3(3.0, 5.5, 0.43), Vec3(3.44, 5.94, 0.47)));  // chair seat
+  for (const double dx : {0.0, 0.4}) {
+    for (const double dy : {0.0, 0.4}) {
+      addBox(&m, Aabb(Vec3(3.0 + dx, 5.5 + dy, 0.0), Vec3(3.04 + dx, 5.54 + dy, 0.43)));
+    }
+  }
+  addBox(&m, Aabb(Vec3(3.0, 5.5, 0.47), Vec3(3.04, 5.94, 0.92)));  // chair back
+  s.start = poseAt(1.0, 4.45, 1.2);
+  return s;
+}
+
+TEST_P(StaticSceneTest, NoTracksFlyingPastPartlyFilledVoxelsAtGrazingAngles) {
+  Scenario s = partlyFilledRoom();
+  s.sensor = sensor(GetParam());
+  const double duration_s = GetParam() == Sensor::kPaper ? 25.0 : 60.0;
+  // Along the partition 0.35 m from it, heading along it (grazing views), across to the counter
+  // side, back past the chair and the counter, and along the partition's other side.
+  const std::vector<Pose> path = {poseAt(8.8, 4.45, 1.2, 0.0), poseAt(9.0, 6.0, 1.0, 2.5),
+                                  poseAt(5.5, 6.5, 1.4, 3.1),  poseAt(2.5, 6.8, 1.0, -1.8),
+                                  poseAt(1.2, 3.55, 1.2, 0.0), poseAt(8.8, 3.55, 1.5, 0.3),
+                                  poseAt(8.8, 1.0, 1.0, 2.8),  poseAt(1.5, 1.5, 1.2, 1.6)};
+  bool sent = false;
+  bool scanned = false;
+  const auto frames = run(s, duration_s, {}, [&](Simulator& sim) {
+    Vehicle& v = sim.vehicle();
+    if (!sent) {
+      v.setTrajectory(path);
+      sent = true;
+    } else if (v.idle() && !scanned) {
+      v.commandYawScan(2.0 * std::numbers::pi);
+      scanned = true;
+    }
+  });
+  std::set<int> ids;
+  for (const FrameRecord& r : frames) {
+    for (const TrackedObstacle& o : r.confirmed) {
+      if (ids.insert(o.id).second) {
+        ADD_FAILURE() << "track " << o.id << " confirmed at t = " << r.t << " at ("
+                      << o.position_m.transpose() << ")";
+      }
+    }
+  }
+  EXPECT_GE(frames.size(), static_cast<std::size_t>(duration_s * s.sensor.rate_hz) - 1);
+}
+
+// Frames from the first one in which the walker is wholly in view to the first one with a
+// confirmed track within 0.5 m (xy) of it; -1 if it never was.
+int framesToConfirm(const std::vector<FrameRecord>& frames) {
+  int first_in_view = -1;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const FrameRecord& r = frames[k];
+    if (first_in_view < 0 && r.walker_in_view[0]) first_in_view = static_cast<int>(k);
+    if (first_in_view < 0) continue;
+    for (const TrackedObstacle& o : r.confirmed) {
+      if (xyDist(o.position_m, r.walker_box[0].center()) <= 0.5) {
+        return static_cast<int>(k) - first_in_view;
+      }
+    }
+  }
+  return -1;
+}
+
+// A box of a person's size walking through known free space is still confirmed within a few frames
+// of coming into view, by a hovering drone and by one flying past (the static-scene rules must not
+// cost detection).
+TEST_P(CrossingTest, ConfirmsAWalkerWithinAFewFramesOfComingIntoView) {
+  for (const bool flying : {false, true}) {
+    Scenario s = room(-1.0, 8.0, -3.0, 11.0);
+    s.sensor = sensor(GetParam());
+    s.start = poseAt(1.0, 4.0, 1.0);
+    // Enters the view from the side after the space around it is known free.
+    s.world.walkers.push_back(walker({Vec3(3.5, -0.5, 0.0), Vec3(3.5, 10.0, 0.0)}, 1.0));
+    bool sent = false;
+    const auto frames = run(s, 8.0, {}, [&](Simulator& sim) {
+      if (flying && !sent) {
+        sim.vehicle().setTrajectory({poseAt(1.0, 4.0, 1.0), poseAt(1.0, 7.0, 1.3, 0.3)});
+        sent = true;
+      }
+    });
+    const int frames_needed = framesToConfirm(frames);
+    const int allowed = static_cast<int>(std::lround(0.6 * s.sensor.rate_hz));
+    EXPECT_GE(frames_needed, 0) << (flying ? "flying" : "hovering");
+    EXPECT_LE(frames_needed, allowed) << (flying ? "flying" : "hovering");
+    RecordProperty(flying ? "frames_to_confirm_flying" : "frames_to_confirm_hovering",
+                   std::to_string(frames_needed));
+  }
+}
+
 // Finds the confirmed track nearest (xy) to `p`, or nullptr.
 const TrackedObstacle* nearest(const std::vector<TrackedObstacle>& tracks, const Vec3& p) {
   const TrackedObstacle* best = nullptr;
@@ -776,6 +874,7 @@ TEST(ObstacleTrackerParams, DefaultsAreValidAndEveryFieldIsChecked) {
       {"free_observations", [](P& p) { p.free_observations = 0; }},
       {"clearance_voxels", [](P& p) { p.clearance_voxels = -1; }},
       {"unknown_clearance_m", [](P& p) { p.unknown_clearance_m = -0.01; }},
+      {"free_behind_m", [](P& p) { p.free_behind_m = -0.1; }},
       {"floor_clearance_m", [](P& p) { p.floor_clearance_m = -0.1; }},
       {"static_probability", [](P& p) { p.static_probability = 0.4; }},
       {"static_probability", [](P& p) { p.static_probability = 1.0; }},
@@ -794,6 +893,8 @@ TEST(ObstacleTrackerParams, DefaultsAreValidAndEveryFieldIsChecked) {
       {"max_speed_mps", [=](P& p) { p.max_speed_mps = std::numeric_limits<double>::infinity(); }},
       {"confirm_observations", [](P& p) { p.confirm_observations = 0; }},
       {"confirm_travel_m", [](P& p) { p.confirm_travel_m = -0.3; }},
+      {"min_top_m", [](P& p) { p.min_top_m = -1.0; }},
+      {"min_height_span_m", [=](P& p) { p.min_height_span_m = nan; }},
       {"tentative_integrate_period_s", [](P& p) { p.tentative_integrate_period_s = -1.0; }},
       {"tentative_timeout_s", [=](P& p) { p.tentative_timeout_s = nan; }},
       {"coast_timeout_s", [](P& p) { p.coast_timeout_s = -2.0; }},

@@ -34,6 +34,14 @@ struct ObstacleTrackerParams {
   /// ... and no unknown voxel among those is closer than this to the return [m], default 0.05
   /// (rejects a surface on a voxel face seen for the first time, whose own voxel is unknown).
   double unknown_clearance_m = 0.05;
+  /// ... and the space behind the return is known: the end voxel's face neighbours on the far side
+  /// (seen from the camera) are not unknown, and the map holds free space for this far into the
+  /// surface (along minus its normal, estimated from the neighbouring pixels; a surface seen
+  /// at more than ~75 deg from its normal is never evidence) [m], default 0.3.
+  /// Rejects surfaces in partly filled voxels, which the map may read as free after grazing
+  /// views (their solid interior is unknown or occupied), while a person stands in free space.
+  /// Returns in an unconfirmed track's gate (rule b) must pass this too; 0 disables these tests.
+  double free_behind_m = 0.3;
   /// A return is also dynamic by motion evidence if a frame about this old saw through it [s],
   /// default 0.4: that catches people the map has already absorbed (seen before the space around
   /// them was known free, e.g. walking in view from the first frame).
@@ -97,6 +105,15 @@ struct ObstacleTrackerParams {
   /// ... and distance its filtered centre must have moved from its first measurement [m],
   /// default 0.3: an object that appears but never moves is static, not a moving obstacle.
   double confirm_travel_m = 0.3;
+  /// ... and after at least one view of person-like shape: returns
+  /// reaching at least this high above the floor (bounds().min.z) or the image's top row [m],
+  /// default 1.2, ...
+  double min_top_m = 1.2;
+  /// ... and spanning at least this much vertically, or the image's top or bottom row [m], default
+  /// 0.5. People stand tall; furniture edges, table and chair legs, counter tops and ceilings that
+  /// the map reads as free (thin or partly filled voxels) are low or flat, and their centroid
+  /// drifts by parallax as the drone moves.
+  double min_height_span_m = 0.5;
   /// An unconfirmed track's returns are masked except on one frame per this period [s], default
   /// 0.2. Masking keeps a walker's voxels free until it is confirmed; the frames let through make
   /// an object that appeared but never moves build up hits (3 turn a free voxel occupied), so it
@@ -140,6 +157,7 @@ void forEachTrackerField(P& p, F&& f) {
   f("free_observations", p.free_observations);
   f("clearance_voxels", p.clearance_voxels);
   f("unknown_clearance_m", p.unknown_clearance_m);
+  f("free_behind_m", p.free_behind_m);
   f("motion_reference_s", p.motion_reference_s);
   f("motion_margin_m", p.motion_margin_m);
   f("floor_clearance_m", p.floor_clearance_m);
@@ -159,6 +177,8 @@ void forEachTrackerField(P& p, F&& f) {
   f("max_speed_mps", p.max_speed_mps);
   f("confirm_observations", p.confirm_observations);
   f("confirm_travel_m", p.confirm_travel_m);
+  f("min_top_m", p.min_top_m);
+  f("min_height_span_m", p.min_height_span_m);
   f("tentative_integrate_period_s", p.tentative_integrate_period_s);
   f("tentative_timeout_s", p.tentative_timeout_s);
   f("coast_timeout_s", p.coast_timeout_s);
@@ -210,7 +230,11 @@ class DynamicObstacleTracker final : public ObstaclePredictor {
   [[nodiscard]] const std::vector<TrackedObstacle>& allTracks() const;
   /// The validated parameters.
   [[nodiscard]] const ObstacleTrackerParams& params() const;
-  /// Forgets every track and the frame history (ids keep increasing).
+  /// Number of distinct tracks (ids) confirmed at least once since construction; a track demoted
+  /// and confirmed again counts once. In a scene without moving obstacles every one is a false
+  /// detection.
+  [[nodiscard]] int confirmedTrackCount() const { return confirmed_track_count_; }
+  /// Forgets every track and the frame history (ids and confirmedTrackCount() keep increasing).
   void clear();
 
  private:
@@ -230,6 +254,7 @@ class DynamicObstacleTracker final : public ObstaclePredictor {
     std::vector<int> points;         // indices into points_
     std::size_t primary_points = 0;  // points of the cluster itself, before merged pieces
     bool partial = false;            // cut by the image's side or an occluder
+    bool person_like = false;        // tall enough (see min_top_m, min_height_span_m)
   };
   struct Track {
     TrackedObstacle obs;
@@ -237,10 +262,12 @@ class DynamicObstacleTracker final : public ObstaclePredictor {
     Vec3 first_center_m = Vec3::Zero();
     double filter_time_s = 0.0;
     int seen_through = 0;
-    int full_observations = 0;  // observations not cut by the image's side or an occluder
+    int full_observations = 0;    // observations not cut by the image's side or an occluder
+    int person_observations = 0;  // observations of person-like shape
     bool observed_now = false;
     double integrated_s = 0.0;   // last frame whose returns were left in for integration
     double slow_since_s = -1.0;  // confirmed and slower than stationary_speed_mps since then
+    bool ever_confirmed = false;
     Aabb mask_box;
   };
   /// A frame kept for the motion evidence.
@@ -264,6 +291,7 @@ class DynamicObstacleTracker final : public ObstaclePredictor {
     double top_z = 0.0;            // map top [m]
     int first_u = 0, last_u = 0;   // first and last sampled columns
     int first_v = 0;               // first sampled row
+    int last_v = 0;                // last sampled row
   };
   // Fills m's box from its points; false if the returns are too wide for one obstacle.
   bool measure(Measurement& m, const FrameInfo& frame) const;
@@ -278,6 +306,7 @@ class DynamicObstacleTracker final : public ObstaclePredictor {
   std::vector<TrackedObstacle> all_;
   std::vector<TrackedObstacle> confirmed_;
   int next_id_ = 1;
+  int confirmed_track_count_ = 0;
   // Per-frame scratch, kept to reuse storage.
   std::vector<DynPoint> points_;
   std::vector<Measurement> measurements_;

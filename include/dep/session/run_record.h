@@ -78,6 +78,16 @@ struct ExploreRecord {
   /// Every PlanningResult::stats value by name (sorted by name), in call order.
   std::map<std::string, std::vector<double>> planner_stats;
   std::vector<DynamicCollisionCause> dynamic_collision_causes;
+  /// Distinct tracks the tracker confirmed (DynamicObstacleTracker::confirmedTrackCount()).
+  int confirmed_tracks = 0;
+  /// ... of which no walker's box was within 1 m when they were confirmed (simulator truth):
+  /// false detections. In a scene without walkers this equals confirmed_tracks.
+  int false_confirmed_tracks = 0;
+  /// Per sighting of a walker (it came into view, >= a few sampled returns on its box, while no
+  /// confirmed track followed it): simulated time until a confirmed track matched it [s].
+  std::vector<double> detection_delay_s;
+  /// Sightings that ended (walker out of view for 1 s) before any confirmed track matched it.
+  int missed_sightings = 0;
   /// Measured CPU time [s] of the session's own per-frame work (machine-dependent).
   double tracker_cpu_s = 0.0;
   double integrate_cpu_s = 0.0;
