@@ -1,14 +1,17 @@
 #!/usr/bin/env bash
 # Runs the issue-3 target explorations (`dep explore` over scenarios x seeds, two at a time) and
 # checks them with tools/check_explore_targets.py.
-#   scripts/explore-targets.sh [--seeds N] [--jobs J] [--out DIR] [--max-time S] [SCENARIO...]
-# Default: the six built-in scenarios and gazebo_cafe, gazebo_maze, gazebo_field, 10 seeds each.
+#   scripts/explore-targets.sh [--seeds N] [--jobs J] [--out DIR] [--max-time S] [--deterministic]
+#                              [SCENARIO...]
+# Default: the six built-in scenarios, gazebo_cafe, gazebo_maze, gazebo_field and the three
+# uav_simulator worlds (the dynamic-collision target), 10 seeds each.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seeds=10
 jobs=2
 out=out/targets
 max_time=3600
+mode=()
 scenarios=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -16,12 +19,14 @@ while [[ $# -gt 0 ]]; do
     --jobs) jobs="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
     --max-time) max_time="$2"; shift 2 ;;
-    -h|--help) sed -n 2,5p "$0"; exit 0 ;;
+    --deterministic) mode=(--deterministic); shift ;;
+    -h|--help) sed -n 2,7p "$0"; exit 0 ;;
     *) scenarios+=("$1"); shift ;;
   esac
 done
 if [[ ${#scenarios[@]} -eq 0 ]]; then
-  scenarios=(cafe maze office auditorium tunnel field gazebo_cafe gazebo_maze gazebo_field)
+  scenarios=(cafe maze office auditorium tunnel field gazebo_cafe gazebo_maze gazebo_field
+             uav_corridor uav_floorplan2 uav_tunnel)
 fi
 cmake --preset release >/dev/null
 cmake --build --preset release --target dep >/dev/null
@@ -37,13 +42,14 @@ run_one() {
   mkdir -p "$dir"
   local start end
   start=$(date +%s.%N)
-  "$dep" -q explore "$s" --seed "$seed" --out "$dir" --max-time "$max_time" >"$dir/log.txt" 2>&1 ||
+  "$dep" -q explore "$s" --seed "$seed" --out "$dir" --max-time "$max_time" $mode >"$dir/log.txt" 2>&1 ||
     echo "dep explore $s --seed $seed failed (see $dir/log.txt)" >&2
   end=$(date +%s.%N)
   echo "$start $end" | awk '{printf "{\"wall_s\": %.3f}\n", $2 - $1}' >"$dir/wall.json"
   echo "done: $s seed $seed"
 }
 export -f run_one
-export out dep max_time
+mode="${mode[*]:-}"
+export out dep max_time mode
 printf '%s\n' "${runs[@]}" | xargs -P "$jobs" -L 1 bash -c 'run_one $0 $1'
 python3 tools/check_explore_targets.py "$out"

@@ -251,6 +251,70 @@ TEST(DepPlanner, ReplanAvoidsPredictedObstacleWithoutSamplingOrEvaluating) {
   }
 }
 
+TEST(DepPlanner, LowYieldGoalsAreZeroedWithTheirNeighbourhood) {
+  // The map never changes, so a trajectory flown to its goal reveals nothing of the gain it was
+  // chosen for: the goal and every node within low_yield_radius_m of it are zeroed. A call from
+  // elsewhere than the goal (a trajectory cut short) judges nothing; ratio 0 turns the rule off.
+  for (const double ratio : {0.1, 0.0}) {
+    World w({Vec3(3, 4, 1.2)});
+    DepParams p = noRefine();
+    p.termination_iterations = 1000;
+    p.min_goal_gain = 1.0;
+    p.low_yield_ratio = ratio;
+    DepPlanner planner(p);
+    planner.setup(w.context);
+    PlanningResult r = planner.plan(requestAt(Vec3(3, 4, 1.2)), {});
+    ASSERT_EQ(r.status, PlanningStatus::kTrajectory) << r.message;
+    r = planner.plan(requestAt(Vec3(3, 4, 1.2), 0.0, 1.0), {});  // cut short
+    ASSERT_EQ(r.status, PlanningStatus::kTrajectory) << r.message;
+    EXPECT_EQ(planner.lowYieldGoals(), 0);
+    const Vec3 goal = r.trajectory.waypoints.back().position_m;
+    std::vector<NodeId> near;
+    for (const RoadmapNode& n : planner.roadmap().nodes())
+      if ((n.position_m - goal).norm() <= p.low_yield_radius_m && !planner.zeroed(n.id))
+        near.push_back(n.id);
+    ASSERT_FALSE(near.empty());
+    r = planner.plan(requestAt(goal, 0.0, 2.0), {});
+    if (ratio > 0.0) {
+      EXPECT_EQ(planner.lowYieldGoals(), 1);
+      for (NodeId id : near) EXPECT_TRUE(planner.zeroed(id)) << id;
+      // Nodes farther away keep their gains.
+      int kept = 0;
+      for (const RoadmapNode& n : planner.roadmap().nodes())
+        kept += (n.position_m - goal).norm() > p.low_yield_radius_m + 0.5 && n.gain > 0.0;
+      EXPECT_GT(kept, 0);
+    } else {
+      EXPECT_EQ(planner.lowYieldGoals(), 0);
+    }
+  }
+}
+
+TEST(DepPlanner, PeopleExposurePricesTheLayerAndTheRoute) {
+  World w({Vec3(3, 4, 1.2), Vec3(3, 4, 2.5)});
+  DepParams p = noRefine();
+  p.people.enabled = true;
+  DepPlanner planner(p);
+  planner.setup(w.context);
+  const Vec3 low(3, 4, 1.0), high(3, 4, 2.5), low_far(3, 6.5, 1.0);
+  EXPECT_EQ(planner.exposureCost(low), 1.0) << "no person seen yet";
+  TrackedObstacle o;
+  o.id = 1;
+  o.position_m = Vec3(3.3, 4.0, 0.9);
+  o.velocity_mps = Vec3(0.0, 0.0, 0.0);
+  o.half_extent_m = Vec3(0.25, 0.25, 0.9);
+  o.confirmed = true;
+  w.obstacles.list = {o};
+  planner.mapUpdated(MapUpdate{});
+  EXPECT_TRUE(planner.peopleSeen());
+  // The hall's floor is at z = 0.2 (one wall voxel): a box bottom at 2.25 m clears 1.8 + 0.15.
+  EXPECT_EQ(planner.exposureCost(high), 1.0);
+  EXPECT_EQ(planner.exposureCost(low), p.people.trace_cost);
+  EXPECT_EQ(planner.exposureCost(low_far), p.people.layer_cost);
+  w.obstacles.list.clear();
+  planner.mapUpdated(MapUpdate{});
+  EXPECT_EQ(planner.exposureCost(low), p.people.trace_cost) << "the trace is remembered";
+}
+
 TEST(DepPlanner, ParamsRoundTripAndErrorsNameTheField) {
   DepParams p;
   p.d_min_m = 0.7;

@@ -46,6 +46,9 @@ void visit(DepParams& p, const FieldVisitor& v) {
   v.real("start_radius_m", p.start_radius_m);
   v.real("motion.corner_tolerance_m", p.motion.corner_tolerance_m);
   v.integer("termination_iterations", p.termination_iterations);
+  v.real("low_yield_ratio", p.low_yield_ratio);
+  v.real("low_yield_fraction", p.low_yield_fraction);
+  v.real("low_yield_radius_m", p.low_yield_radius_m);
   v.flag("refine", p.refine);
   v.real("optimizer.weight_time", p.optimizer.weight_time);
   v.real("optimizer.weight_distance", p.optimizer.weight_distance);
@@ -59,9 +62,34 @@ void visit(DepParams& p, const FieldVisitor& v) {
   v.real("threat.step_s", p.threat.step_s);
   v.real("threat.margin_m", p.threat.margin_m);
   v.real("evade_radius_m", p.evade_radius_m);
+  v.flag("people.enabled", p.people.enabled);
+  v.real("people.height_m", p.people.height_m);
+  v.real("people.clearance_m", p.people.clearance_m);
+  v.real("people.layer_cost", p.people.layer_cost);
+  v.real("people.trace_cost", p.people.trace_cost);
+  v.real("people.trace_radius_m", p.people.trace_radius_m);
+  v.real("people.trace_extend_m", p.people.trace_extend_m);
 }
 
 }  // namespace
+
+void PeopleParams::validate(const std::string& prefix) const {
+  const std::string f = prefix.empty() ? "" : prefix + ".";
+  requirePositive(height_m, f + "height_m");
+  requireFinite(clearance_m, f + "clearance_m");
+  if (clearance_m < 0.0) throw ConfigError(f + "clearance_m", "must be >= 0");
+  requireFinite(layer_cost, f + "layer_cost");
+  if (layer_cost < 1.0)
+    throw ConfigError(f + "layer_cost", "must be >= 1 (a cost per metre), got " + text(layer_cost));
+  requireFinite(trace_cost, f + "trace_cost");
+  if (trace_cost < layer_cost)
+    throw ConfigError(f + "trace_cost",
+                      "must be >= layer_cost (" + text(layer_cost) + "), got " + text(trace_cost));
+  requireFinite(trace_radius_m, f + "trace_radius_m");
+  if (trace_radius_m < 0.0) throw ConfigError(f + "trace_radius_m", "must be >= 0");
+  requireFinite(trace_extend_m, f + "trace_extend_m");
+  if (trace_extend_m < 0.0) throw ConfigError(f + "trace_extend_m", "must be >= 0");
+}
 
 DepParams DepParams::paper() { return DepParams{}; }
 
@@ -100,9 +128,16 @@ void DepParams::validate(const std::string& prefix) const {
   if (termination_iterations < 1)
     throw ConfigError(f + "termination_iterations",
                       "must be >= 1, got " + std::to_string(termination_iterations));
+  for (const auto& [name, value] : {std::pair{"low_yield_ratio", low_yield_ratio},
+                                    {"low_yield_fraction", low_yield_fraction},
+                                    {"low_yield_radius_m", low_yield_radius_m}}) {
+    requireFinite(value, f + name);
+    if (value < 0.0) throw ConfigError(f + name, "must be >= 0, got " + text(value));
+  }
   optimizer.validate(f + "optimizer");
   threat.validate(f + "threat");
   requirePositive(evade_radius_m, f + "evade_radius_m");
+  people.validate(f + "people");
 }
 
 DepParams DepParams::fromParams(const ParamSet& params) {

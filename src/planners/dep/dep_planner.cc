@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <optional>
@@ -66,12 +67,18 @@ void DepPlanner::clear() {
   tight_.reset();
   edge_state_.clear();
   zeroed_.clear();
+  dead_.clear();
+  suspects_.clear();
   coverage_.clear();
   last_path_m_.clear();
   last_unrefined_.clear();
   last_candidates_.clear();
   iterations_without_new_nodes_ = 0;
+  outing_ = {};
+  low_yield_goals_ = 0;
   flew_since_last_plan_ = true;
+  people_seen_ = false;
+  trace_.clear();
   stats_ = {};
 }
 
@@ -80,7 +87,9 @@ bool DepPlanner::zeroed(NodeId id) const {
 }
 
 void DepPlanner::mapUpdated(const MapUpdate& update) {
-  if (!ready_ || roadmap_.nodeCount() == 0 || update.empty()) return;
+  if (!ready_) return;
+  recordPeople();
+  if (roadmap_.nodeCount() == 0 || update.empty()) return;
   gain_->markNodesAffectedBy(roadmap_, update);
   // An edge was free when it was made; only a voxel turning occupied (or back) can change that.
   // Flag the edges of nodes near every such voxel for a re-check when a search next reaches them.
@@ -100,14 +109,60 @@ void DepPlanner::mapUpdated(const MapUpdate& update) {
     const Vec3 centre = (cell.cast<double>().array() + 0.5).matrix() * cell_m;
     for (const Neighbor& n : roadmap_.index().radius(centre, reach + 0.87 * cell_m)) {
       for (EdgeState& s : edge_state_[static_cast<std::size_t>(n.id)]) s = EdgeState::kDirty;
+      suspects_.push_back(n.id);
     }
   }
 }
 
 // --- Roadmap construction (Alg. 1-2) ---
 
+NodeId DepPlanner::addNode(const Vec3& p) {
+  const NodeId id = roadmap_.addNode(p);
+  edge_state_.emplace_back();
+  zeroed_.push_back(0);
+  dead_.push_back(0);
+  return id;
+}
+
+bool DepPlanner::liveNodeWithin(const Vec3& p, double radius_m) const {
+  for (const Neighbor& nb : roadmap_.index().radius(p, radius_m)) {
+    if (nb.distance_m < radius_m && !dead_[static_cast<std::size_t>(nb.id)]) return true;
+  }
+  return false;
+}
+
+void DepPlanner::buryNodes() {
+  // A node near voxels that turned occupied may no longer fit the bare robot box: a door frame
+  // voxel seen as free through its open part, then hit often enough. Such a node and its edges
+  // are out of use (until it fits again), and the voxels it covered are open to the gap fill
+  // again, so a new node can take its place; otherwise the spot stays without a usable node.
+  std::sort(suspects_.begin(), suspects_.end());
+  suspects_.erase(std::unique(suspects_.begin(), suspects_.end()), suspects_.end());
+  for (NodeId id : suspects_) {
+    const auto i = static_cast<std::size_t>(id);
+    const bool dead = !tight_->isFree(roadmap_.node(id).position_m);
+    if (dead && !dead_[i] && !coverage_.empty()) {
+      const OccupancyMap& map = *context_.map;
+      const Vec3 p = roadmap_.node(id).position_m;
+      const Vec3 r = Vec3::Constant(params_.d_min_m);
+      const VoxelBlockRange box =
+          VoxelBlockRange::covering(map.lattice(), Aabb{p - r, p + r}.intersection(map.gridBox()));
+      const VoxelBlockRange& grid = map.range();
+      for (int z = box.min.z(); z < box.min.z() + box.dims.z(); ++z)
+        for (int y = box.min.y(); y < box.min.y() + box.dims.y(); ++y)
+          for (int x = box.min.x(); x < box.min.x() + box.dims.x(); ++x) {
+            const VoxelIndex v(x, y, z);
+            if (grid.contains(v)) coverage_[static_cast<std::size_t>(grid.linear(v))] = kUncovered;
+          }
+    }
+    dead_[i] = dead ? 1 : 0;
+  }
+  suspects_.clear();
+}
+
 int DepPlanner::grow(const Vec3& robot_m, const TerminationCondition& stop,
                      std::vector<NodeId>& added) {
+  buryNodes();
   const Aabb& bounds = context_.map->bounds();
   const double h = params_.local_half_xy_m;
   Aabb local{Vec3(robot_m.x() - h, robot_m.y() - h, bounds.min.z()),
@@ -124,9 +179,9 @@ int DepPlanner::gapFill(const Aabb& local, std::vector<NodeId>& added) {
   // Saturation by consecutive failures leaves holes where a small region was revealed next to a
   // large, already saturated one (a doorway seen late, a corridor corner): a uniform draw rarely
   // lands there. Here every free voxel where the robot box fits gets a node within d_min, so the
-  // roadmap covers all known free space. Each voxel is settled once ("covered" is permanent,
-  // since nodes are never removed); voxels where the box did not fit are retried only inside the
-  // local region, where the map is changing.
+  // roadmap covers all known free space. Each voxel is settled once ("covered" lasts until the
+  // covering node stops fitting, see buryNodes); voxels where the box did not fit are retried only
+  // inside the local region, where the map is changing.
   const OccupancyMap& map = *context_.map;
   const VoxelBlockRange& grid = map.range();
   if (coverage_.size() != static_cast<std::size_t>(grid.count()))
@@ -143,8 +198,7 @@ int DepPlanner::gapFill(const Aabb& local, std::vector<NodeId>& added) {
     const VoxelIndex v = grid.fromLinear(k);
     if (c == kNoFit && !local_range.contains(v)) continue;
     const Vec3 centre = map.lattice().center(v);
-    const auto nn = roadmap_.index().nearest(centre);
-    if (nn && nn->distance_m < params_.d_min_m) {
+    if (liveNodeWithin(centre, params_.d_min_m)) {
       c = kCovered;
       continue;
     }
@@ -155,15 +209,11 @@ int DepPlanner::gapFill(const Aabb& local, std::vector<NodeId>& added) {
       continue;
     }
     p = retract(p);
-    const auto near = roadmap_.index().nearest(p);
-    if (near && near->distance_m < params_.d_min_m) {
+    if (liveNodeWithin(p, params_.d_min_m)) {
       c = kNoFit;  // retracted next to a node; the voxel is retried while it is local
       continue;
     }
-    const NodeId id = roadmap_.addNode(p);
-    edge_state_.emplace_back();
-    zeroed_.push_back(0);
-    added.push_back(id);
+    added.push_back(addNode(p));
     c = kCovered;
     ++count;
   }
@@ -207,15 +257,11 @@ int DepPlanner::sampleStage(const Aabb& region, const TerminationCondition& stop
       continue;
     }
     p = retract(p);
-    const auto nn = roadmap_.index().nearest(p);
-    if (nn && nn->distance_m < params_.d_min_m) {
+    if (liveNodeWithin(p, params_.d_min_m)) {
       ++failures;
       continue;
     }
-    const NodeId id = roadmap_.addNode(p);
-    edge_state_.emplace_back();
-    zeroed_.push_back(0);
-    added.push_back(id);
+    added.push_back(addNode(p));
     failures = 0;
     ++count;
   }
@@ -275,6 +321,7 @@ int DepPlanner::connect(const std::vector<NodeId>& added) {
 }
 
 bool DepPlanner::edgeUsable(NodeId from, NodeId to, bool tight) {
+  if (dead_[static_cast<std::size_t>(from)] || dead_[static_cast<std::size_t>(to)]) return false;
   const auto& edges = roadmap_.neighbours(from);
   auto& states = edge_state_[static_cast<std::size_t>(from)];
   for (std::size_t i = 0; i < edges.size(); ++i) {
@@ -316,6 +363,7 @@ std::vector<SearchSource> DepPlanner::sources(const Vec3& robot_m, double now_s,
   for (double radius = params_.start_radius_m;
        out.empty() && radius <= 4.0 * params_.start_radius_m; radius *= 2.0) {
     for (const Neighbor& nb : roadmap_.index().radius(robot_m, radius)) {
+      if (dead_[static_cast<std::size_t>(nb.id)]) continue;
       const Vec3 q = roadmap_.node(nb.id).position_m;
       if (!startSegmentFree(robot_m, q, tight)) continue;
       if (obstacles != nullptr && !obstacles->obstacles().empty() &&
@@ -338,15 +386,123 @@ ShortestPathTree DepPlanner::search(const PlanningRequest& request, bool tight,
   const double v = context_.robot.max_speed_mps;
   const double now = request.time_s;
   const Vec3 half = context_.collision->halfExtent_m();
-  return dijkstraFrom(roadmap_, src,
-                      [&](NodeId from, NodeId to, double length_m, double from_distance_m) {
-                        if (!edgeUsable(from, to, tight)) return false;
-                        if (!dynamic) return true;
-                        const double t0 = now + from_distance_m / v;
-                        return !segmentThreatened(*obstacles, roadmap_.node(from).position_m,
-                                                  roadmap_.node(to).position_m, t0,
-                                                  t0 + length_m / v, now, half, params_.threat);
-                      });
+  EdgeCost cost;
+  if (people_seen_) {
+    cost = [&](NodeId from, NodeId to, double length_m) {
+      return edgeCost(roadmap_.node(from).position_m, roadmap_.node(to).position_m, length_m);
+    };
+  }
+  return dijkstraFrom(
+      roadmap_, src,
+      [&](NodeId from, NodeId to, double length_m, double from_distance_m) {
+        if (!edgeUsable(from, to, tight)) return false;
+        if (!dynamic) return true;
+        const double t0 = now + from_distance_m / v;
+        return !segmentThreatened(*obstacles, roadmap_.node(from).position_m,
+                                  roadmap_.node(to).position_m, t0, t0 + length_m / v, now, half,
+                                  params_.threat);
+      },
+      cost);
+}
+
+// --- People: exposure pricing (not in the paper) ---
+
+namespace {
+std::int64_t traceKey(int ix, int iy) {
+  return (static_cast<std::int64_t>(ix) << 32) ^
+         static_cast<std::int64_t>(static_cast<std::uint32_t>(iy));
+}
+}  // namespace
+
+void DepPlanner::recordPeople() {
+  if (!params_.people.enabled || context_.obstacles == nullptr) return;
+  const std::vector<TrackedObstacle>& tracks = context_.obstacles->obstacles();
+  if (tracks.empty()) return;
+  people_seen_ = true;
+  const auto mark = [&](const Vec3& p) {
+    trace_.insert(traceKey(static_cast<int>(std::floor(p.x() / kTraceCell_m)),
+                           static_cast<int>(std::floor(p.y() / kTraceCell_m))));
+  };
+  for (const TrackedObstacle& o : tracks) {
+    mark(o.position_m);
+    // People walk straight for a while: the route runs on both ways along the velocity, up to
+    // trace_extend_m or the first occupied voxel at the body's centre height.
+    const Vec3 v(o.velocity_mps.x(), o.velocity_mps.y(), 0.0);
+    if (v.norm() < 0.2) continue;
+    const Vec3 dir = v.normalized();
+    for (const double sign : {1.0, -1.0}) {
+      for (double s = kTraceCell_m; s <= params_.people.trace_extend_m; s += kTraceCell_m) {
+        const Vec3 p = o.position_m + sign * s * dir;
+        if (!context_.map->bounds().contains(p) || context_.map->state(p) == VoxelState::kOccupied)
+          break;
+        mark(p);
+      }
+    }
+  }
+}
+
+double DepPlanner::floorBelow(const Vec3& p) const {
+  // The top of the first voxel below p that is not known free (occupied, or unknown: a person
+  // could stand on what has not been seen). The bounds' floor if the column is free throughout.
+  const OccupancyMap& map = *context_.map;
+  const VoxelLattice& lattice = map.lattice();
+  VoxelIndex v = lattice.indexOf(p);
+  const double floor_m = map.bounds().min.z();
+  for (; lattice.center(v).z() > floor_m; --v.z()) {
+    if (!map.contains(v)) break;
+    if (map.state(v) != VoxelState::kFree) return lattice.voxelBox(v).max.z();
+  }
+  return floor_m;
+}
+
+bool DepPlanner::nearTrace(const Vec3& p) const {
+  const double r = params_.people.trace_radius_m;
+  const int span = static_cast<int>(std::ceil(r / kTraceCell_m));
+  const int cx = static_cast<int>(std::floor(p.x() / kTraceCell_m));
+  const int cy = static_cast<int>(std::floor(p.y() / kTraceCell_m));
+  for (int dx = -span; dx <= span; ++dx) {
+    for (int dy = -span; dy <= span; ++dy) {
+      if (trace_.count(traceKey(cx + dx, cy + dy)) == 0) continue;
+      const double x = (cx + dx + 0.5) * kTraceCell_m - p.x();
+      const double y = (cy + dy + 0.5) * kTraceCell_m - p.y();
+      if (std::hypot(x, y) <= r) return true;
+    }
+  }
+  return false;
+}
+
+bool DepPlanner::belowHeads(const Vec3& p) const {
+  const PeopleParams& pp = params_.people;
+  const double bottom = p.z() - context_.collision->halfExtent_m().z();
+  return bottom < floorBelow(p) + pp.height_m + pp.clearance_m;
+}
+
+double DepPlanner::exposureCost(const Vec3& p) const {
+  if (!people_seen_ || !belowHeads(p)) return 1.0;
+  return nearTrace(p) ? params_.people.trace_cost : params_.people.layer_cost;
+}
+
+double DepPlanner::edgeCost(const Vec3& a, const Vec3& b, double length_m) const {
+  // The mean cost per metre over samples at most 0.25 m apart, times the length.
+  const int n = std::max(1, static_cast<int>(std::ceil(length_m / 0.25)));
+  double sum = 0.0;
+  for (int i = 0; i <= n; ++i) {
+    const double w = (i == 0 || i == n) ? 0.5 : 1.0;
+    sum += w * exposureCost(a + (b - a) * (static_cast<double>(i) / n));
+  }
+  return length_m * sum / n;
+}
+
+void DepPlanner::rank(std::vector<Candidate>& candidates) const {
+  // Best gain rate first (Eq. 3); goals in the people layer on a walking route go last, so the
+  // robot does not wait where people walk unless nothing else is left to see.
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+  if (!people_seen_) return;
+  std::stable_partition(candidates.begin(), candidates.end(), [&](const Candidate& c) {
+    const Vec3& p = roadmap_.node(c.goal).position_m;
+    return !nearTrace(p) || !belowHeads(p);
+  });
 }
 
 // --- Gains (Eq. 1) and the update rule ---
@@ -488,7 +644,7 @@ bool DepPlanner::threatened(const std::vector<Pose>& waypoints,
   return t.threatened;
 }
 
-PlanningResult DepPlanner::finish(const PlanningRequest& request, Candidate best) {
+PlanningResult DepPlanner::finish(const PlanningRequest& request, Candidate best, bool goal) {
   PlanningResult r;
   r.status = PlanningStatus::kTrajectory;
   last_unrefined_ = best.waypoints;
@@ -520,6 +676,21 @@ PlanningResult DepPlanner::finish(const PlanningRequest& request, Candidate best
   r.stats.emplace_back("candidates", stats_.candidates);
   r.stats.emplace_back("path_gain", best.gain);
   r.stats.emplace_back("tight_search", stats_.tight ? 1.0 : 0.0);
+  r.stats.emplace_back("low_yield", stats_.low_yield ? 1.0 : 0.0);
+  // A trajectory to a goal (a replan's too) is an outing for the low-yield rule; an escape is not.
+  outing_.active = goal;
+  if (goal) {
+    const Vec3& g = path.back().position_m;
+    char line[160];
+    std::snprintf(line, sizeof(line),
+                  "dep: goal (%.2f, %.2f, %.2f), path gain %.0f, %.1f s, %lld voxels known", g.x(),
+                  g.y(), g.z(), best.gain, r.trajectory.expected_time_s,
+                  static_cast<long long>(context_.map->knownCount()));
+    context_.log.debug(line);
+    outing_.goal_m = path.back().position_m;
+    outing_.gain = best.gain;
+    outing_.known = context_.map->knownCount();
+  }
   return r;
 }
 
@@ -532,6 +703,28 @@ PlanningResult DepPlanner::plan(const PlanningRequest& request, const Terminatio
     r.status = PlanningStatus::kInvalidStart;
     r.message = "the robot is outside the exploration bounds";
     return r;
+  }
+  // The low-yield rule: judge the last trajectory once the robot has reached its goal (one cut
+  // short by people or by a failed check proves nothing).
+  const std::int64_t known = context_.map->knownCount();
+  if (outing_.active && (request.current.position_m - outing_.goal_m).norm() < 0.3) {
+    const auto revealed = static_cast<double>(known - outing_.known);
+    const bool low = revealed < params_.low_yield_ratio * outing_.gain &&
+                     revealed < params_.low_yield_fraction * static_cast<double>(outing_.known);
+    if (low) {
+      ++low_yield_goals_;
+      stats_.low_yield = true;
+      const std::vector<double> none(static_cast<std::size_t>(gain_->yawBins()), 0.0);
+      for (const Neighbor& nb :
+           roadmap_.index().radius(outing_.goal_m, params_.low_yield_radius_m + 1e-9)) {
+        auto& z = zeroed_[static_cast<std::size_t>(nb.id)];
+        if (z) continue;
+        roadmap_.setGain(nb.id, none, 0.0, request.time_s);
+        z = 1;
+        ++stats_.zeroed;
+      }
+    }
+    outing_.active = false;
   }
   // 1. Roadmap.
   std::vector<NodeId> added;
@@ -619,8 +812,7 @@ PlanningResult DepPlanner::plan(const PlanningRequest& request, const Terminatio
     candidates.push_back(makeCandidate(tree, n.id, request.current));
   }
   stats_.candidates = static_cast<int>(candidates.size());
-  std::stable_sort(candidates.begin(), candidates.end(),
-                   [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+  rank(candidates);
   // Intermediate nodes may carry stale gains; refresh those of the best few paths and re-score.
   const std::size_t top =
       std::min<std::size_t>(candidates.size(), static_cast<std::size_t>(params_.rescore_top));
@@ -637,8 +829,7 @@ PlanningResult DepPlanner::plan(const PlanningRequest& request, const Terminatio
   if (refreshed) {
     for (std::size_t i = 0; i < top; ++i)
       candidates[i] = makeCandidate(tree, candidates[i].goal, request.current);
-    std::stable_sort(candidates.begin(), candidates.end(),
-                     [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+    rank(candidates);
   }
   for (Candidate& c : candidates) {
     if (c.gain <= 0.0) continue;
@@ -683,8 +874,7 @@ PlanningResult DepPlanner::replan(const PlanningRequest& request) {
     }
   }
   stats_.candidates = static_cast<int>(candidates.size());
-  std::stable_sort(candidates.begin(), candidates.end(),
-                   [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+  rank(candidates);
   for (Candidate& c : candidates) {
     if (threatened(c.waypoints, request)) continue;
     return finish(request, std::move(c));
@@ -696,9 +886,10 @@ double DepPlanner::profileClearance(const std::vector<Pose>& waypoints,
                                     const PlanningRequest& request) const {
   // How well the profile the vehicle would fly keeps clear of the predicted obstacle boxes: the
   // gap to the nearest one (capped at 1 m) integrated over the horizon [m s]; -infinity if it
-  // leaves free space. The smallest gap alone is no ranking (the predicted boxes grow over the
-  // horizon until every option touches one), nor is the time of the first conflict (an obstacle
-  // already within the margin makes it zero for every option, moving away or not).
+  // leaves free space with the safety margin (an escape may fly where the camera does not look).
+  // The smallest gap alone is no ranking (the predicted boxes grow over the horizon until every
+  // option touches one), nor is the time of the first conflict (an obstacle already within the
+  // margin makes it zero for every option, moving away or not).
   const Vec3 start = request.current.position_m;
   const TrajectoryProfile profile = flownProfile(waypoints, request);
   const Vec3 half = context_.collision->halfExtent_m() + Vec3::Constant(params_.threat.margin_m);
@@ -707,7 +898,7 @@ double DepPlanner::profileClearance(const std::vector<Pose>& waypoints,
   double score = 0.0;
   for (double t = 0.0; t <= params_.threat.horizon_s + 1e-9; t += dt) {
     const Vec3 p = profile.sample(t).position_m;
-    if ((p - start).norm() >= 0.3 && !tight_->isFree(p)) return -kInf;
+    if ((p - start).norm() >= 0.3 && !context_.collision->isFree(p)) return -kInf;
     const Aabb robot{p - half, p + half};
     double gap_now = 1.0;
     for (const TrackedObstacle& o : context_.obstacles->obstacles()) {
@@ -732,14 +923,36 @@ PlanningResult DepPlanner::evade(const PlanningRequest& request, const ShortestP
   const double hover = profileClearance({request.current}, request);
   double best_clearance = hover;
   std::optional<Candidate> best;
-  for (const RoadmapNode& n : roadmap_.nodes()) {
-    const double d = tree.distance_m(n.id);
-    if (!(d <= params_.evade_radius_m)) continue;
-    Candidate c = makeCandidate(tree, n.id, request.current);
+  const auto consider = [&](Candidate c) {
     const double clearance = profileClearance(c.waypoints, request);
     if (clearance > best_clearance + 1e-6) {
       best_clearance = clearance;
       best = std::move(c);
+    }
+  };
+  for (const RoadmapNode& n : roadmap_.nodes()) {
+    const double d = tree.distance_m(n.id);
+    if (!(d <= params_.evade_radius_m)) continue;
+    consider(makeCandidate(tree, n.id, request.current));
+  }
+  // Straight escapes that need no roadmap (the robot may be where no edge starts): short hops
+  // in the 26 grid directions whose whole sweep is known free with the safety margin (no trusted
+  // start, no bare box: a hop may fly sideways, where the camera does not look).
+  for (int dx = -1; dx <= 1; ++dx) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dz = -1; dz <= 1; ++dz) {
+        if (dx == 0 && dy == 0 && dz == 0) continue;
+        const Vec3 dir = Vec3(dx, dy, dz).normalized();
+        for (const double hop_m : {0.6, 1.2}) {
+          const Vec3 target = request.current.position_m + hop_m * dir;
+          if (!context_.map->bounds().contains(target) ||
+              !context_.collision->segmentFree(request.current.position_m, target))
+            continue;
+          Candidate c;
+          c.waypoints = {request.current, {target, request.current.yaw_rad}};
+          consider(std::move(c));
+        }
+      }
     }
   }
   context_.log.debug("dep: evade: " + std::to_string(tree.size() == 0 ? 0 : 1) +
@@ -748,7 +961,7 @@ PlanningResult DepPlanner::evade(const PlanningRequest& request, const ShortestP
   if (!best || best_clearance < hover + 0.1) return r;
   PlanningRequest no_refine = request;
   no_refine.replan = true;
-  PlanningResult out = finish(no_refine, std::move(*best));
+  PlanningResult out = finish(no_refine, std::move(*best), false);
   out.message = "evading moving obstacles";
   out.stats.emplace_back("evade", 1.0);
   out.stats.emplace_back("evade_clearance_ms", best_clearance);

@@ -12,6 +12,31 @@
 
 namespace dep {
 
+/// How DEP keeps out of people's way beyond the paper's replanning (docs/dep-planner.md,
+/// "People"). Walkers ignore the drone and walk faster than it flies, so once the tracker has
+/// confirmed a person the search prices path length by exposure: flying with the robot box's
+/// bottom below head height over the local floor (the people layer) costs `layer_cost` per metre,
+/// and doing so near where people have been seen walking costs `trace_cost` per metre. Paths then
+/// go over heads where the space allows and cross walking routes where they are short.
+struct PeopleParams {
+  bool enabled = false;  ///< default off (no measured gain yet, docs/dep-planner.md)
+  /// Tallest person expected above the floor [m], default 1.8 (the tracker's boxes are lower
+  /// bounds: people are often only partly in view).
+  double height_m = 1.8;
+  double clearance_m = 0.15;  ///< gap between the robot box and a head [m], default 0.15
+  double layer_cost = 2.0;    ///< cost per metre in the people layer, default 2 (>= 1)
+  double trace_cost = 8.0;    ///< cost per metre in the layer near a trace, default 8 (>= layer)
+  /// Horizontal distance from a seen person's centre within which the robot's centre is "near the
+  /// trace" [m], default 0.9 (half a body 0.25 + half the robot 0.25 + 0.4).
+  double trace_radius_m = 0.9;
+  /// A moving track also marks its route ahead and behind along its velocity, this far [m],
+  /// default 3 (people walk straight lines for a while; the route is where they come back).
+  double trace_extend_m = 3.0;
+
+  /// Throws ConfigError naming the field (prefixed by `prefix`).
+  void validate(const std::string& prefix) const;
+};
+
 /// Every setting of DepPlanner. Defaults are the paper's values (Table I) where it gives one.
 struct DepParams {
   // --- Incremental roadmap (Alg. 1-2) ---
@@ -60,6 +85,15 @@ struct DepParams {
   // --- Termination ---
   /// Complete after this many consecutive iterations without a new node, default 10.
   int termination_iterations = 10;
+  /// The low-yield rule (not in the paper): a trajectory flown to its goal that made fewer
+  /// voxels known than low_yield_ratio times the gain it was chosen for (weighted voxels), and
+  /// fewer than low_yield_fraction of the voxels known when it was planned, shows that what its
+  /// goal saw is not observable from there (inside furniture, behind surfaces seen edge-on):
+  /// the goal and every node within low_yield_radius_m of it are zeroed. Default 0.1; 0 turns
+  /// the rule off.
+  double low_yield_ratio = 0.1;
+  double low_yield_fraction = 0.005;  ///< default 0.005 (0.5 %)
+  double low_yield_radius_m = 1.0;    ///< default 1.0 m (nodes that close share the view)
 
   // --- ESDF-based refinement (Eq. 4-5) ---
   bool refine = true;                   ///< run the refinement, default on
@@ -70,6 +104,7 @@ struct DepParams {
   ThreatParams threat;
   /// When no goal can be reached safely, flee to a node within this path distance [m], default 4.
   double evade_radius_m = 4.0;
+  PeopleParams people;  ///< exposure pricing once people are seen (not in the paper)
 
   /// The paper's Table I values (identical to the defaults).
   static DepParams paper();

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 #include "dep/planners/dep/dep_params.h"
@@ -30,6 +31,7 @@ struct DepIterationStats {
   double max_gain = 0.0;    ///< the largest reachable gain
   bool refined = false;     ///< the ESDF refinement ran and improved the path
   bool tight = false;       ///< the path needs the bare robot box (no safety margin) somewhere
+  bool low_yield = false;   ///< the trajectory just finished fell short (the low-yield rule)
 };
 
 /// DEP behind the ExplorationPlanner interface. One plan() call is one iteration of the paper's
@@ -65,6 +67,14 @@ class DepPlanner final : public ExplorationPlanner {
   [[nodiscard]] const DepIterationStats& lastIteration() const { return stats_; }
   /// True if the update rule has permanently zeroed node `id`.
   [[nodiscard]] bool zeroed(NodeId id) const;
+  /// Trajectories flown to their goal that revealed little so far (the low-yield rule).
+  [[nodiscard]] int lowYieldGoals() const { return low_yield_goals_; }
+  /// True once the obstacle predictor has reported a confirmed track (people pricing is on).
+  [[nodiscard]] bool peopleSeen() const { return people_seen_; }
+  /// Cost per metre of flying with the robot's centre at `p` (PeopleParams): 1 before people
+  /// are seen or above head height over the local floor, else layer_cost, or trace_cost near
+  /// where people were seen.
+  [[nodiscard]] double exposureCost(const Vec3& p) const;
 
  private:
   // kFree: free with the context's (margin-inflated) box; kTight: free only with the bare robot
@@ -80,6 +90,9 @@ class DepPlanner final : public ExplorationPlanner {
   };
 
   int grow(const Vec3& robot_m, const TerminationCondition& stop, std::vector<NodeId>& added);
+  NodeId addNode(const Vec3& p);
+  [[nodiscard]] bool liveNodeWithin(const Vec3& p, double radius_m) const;
+  void buryNodes();
   int sampleStage(const Aabb& region, const TerminationCondition& stop, std::vector<NodeId>& added);
   int gapFill(const Aabb& local, std::vector<NodeId>& added);
   int connect(const std::vector<NodeId>& added);
@@ -106,7 +119,14 @@ class DepPlanner final : public ExplorationPlanner {
                                         const PlanningRequest& request) const;
   PlanningResult replan(const PlanningRequest& request);
   PlanningResult evade(const PlanningRequest& request, const ShortestPathTree& tree);
-  PlanningResult finish(const PlanningRequest& request, Candidate best);
+  PlanningResult finish(const PlanningRequest& request, Candidate best, bool goal = true);
+  // People (PeopleParams): where confirmed tracks have been, as cells of kTraceCell_m in xy.
+  void recordPeople();
+  [[nodiscard]] double floorBelow(const Vec3& p) const;
+  [[nodiscard]] bool nearTrace(const Vec3& p) const;
+  [[nodiscard]] bool belowHeads(const Vec3& p) const;
+  [[nodiscard]] double edgeCost(const Vec3& a, const Vec3& b, double length_m) const;
+  void rank(std::vector<Candidate>& candidates) const;
 
   DepParams params_;
   PlanningContext context_;
@@ -117,12 +137,26 @@ class DepPlanner final : public ExplorationPlanner {
   std::unique_ptr<CollisionChecker> tight_;         // the bare robot box (no safety margin)
   std::vector<std::vector<EdgeState>> edge_state_;  // parallel to roadmap_.neighbours(id)
   std::vector<char> zeroed_;                        // per node
+  std::vector<char> dead_;        // per node: no longer fits the bare robot box (see buryNodes)
+  std::vector<NodeId> suspects_;  // nodes near occupancy flips since the last buryNodes()
   static constexpr std::uint8_t kUncovered = 0, kCovered = 1, kNoFit = 2;
   std::vector<std::uint8_t> coverage_;  // per map voxel: gap-fill state (see gapFill)
   std::vector<Vec3> last_path_m_;       // waypoints of the last trajectory
   std::vector<Pose> last_unrefined_;
   std::vector<NodeId> last_candidates_;
+  bool people_seen_ = false;
+  static constexpr double kTraceCell_m = 0.25;
+  std::unordered_set<std::int64_t> trace_;  // xy cells where confirmed tracks' centres have been
   int iterations_without_new_nodes_ = 0;
+  // The low-yield rule: what the last trajectory was planned for, and how many fell short.
+  struct Outing {
+    bool active = false;
+    Vec3 goal_m = Vec3::Zero();
+    double gain = 0.0;       // the path gain it was chosen for
+    std::int64_t known = 0;  // map voxels known when it was planned
+  };
+  Outing outing_;
+  int low_yield_goals_ = 0;
   bool flew_since_last_plan_ = true;  // a trajectory was returned since the last plan()
   DepIterationStats stats_;
 };
