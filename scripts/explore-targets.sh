@@ -42,14 +42,14 @@ run_one() {
   mkdir -p "$dir"
   local start end
   start=$(date +%s.%N)
-  "$dep" -q explore "$s" --seed "$seed" --out "$dir" --max-time "$max_time" $mode >"$dir/log.txt" 2>&1 ||
+  "$dep" -q explore "$s" --seed "$seed" --out "$dir" --max-time "$max_time" $mode_flag >"$dir/log.txt" 2>&1 ||
     echo "dep explore $s --seed $seed failed (see $dir/log.txt)" >&2
   end=$(date +%s.%N)
   echo "$start $end" | awk '{printf "{\"wall_s\": %.3f}\n", $2 - $1}' >"$dir/wall.json"
   echo "done: $s seed $seed"
 }
 export -f run_one
-mode="${mode[*]:-}"
-export out dep max_time mode
+mode_flag="${mode[*]:-}"  # bash cannot export arrays
+export out dep max_time mode_flag
 printf '%s\n' "${runs[@]}" | xargs -P "$jobs" -L 1 bash -c 'run_one $0 $1'
 python3 tools/check_explore_targets.py "$out"

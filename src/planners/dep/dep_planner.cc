@@ -566,6 +566,38 @@ void DepPlanner::updateGains(const ShortestPathTree& tree, double now_s,
   }
 }
 
+int DepPlanner::bridge(const ShortestPathTree& tree) {
+  // Nothing worth a trip is reachable, yet nodes with a high gain lie beyond the reachable part:
+  // the robot may be cut off, e.g. in a room whose door nodes stopped fitting. Join reachable
+  // nodes to unreachable ones up to 2 d_max away by segments free for the bare box (no sensor
+  // condition: these are transit edges), before anyone calls the exploration complete.
+  bool beyond = false;
+  for (const RoadmapNode& n : roadmap_.nodes()) {
+    if (!tree.reachable(n.id) && !zeroed_[static_cast<std::size_t>(n.id)] &&
+        !dead_[static_cast<std::size_t>(n.id)] && n.gain >= params_.min_goal_gain) {
+      beyond = true;
+      break;
+    }
+  }
+  if (!beyond) return 0;
+  int edges = 0;
+  for (const RoadmapNode& n : roadmap_.nodes()) {
+    if (!tree.reachable(n.id)) continue;
+    for (const Neighbor& nb : roadmap_.index().radius(n.position_m, 2.0 * params_.d_max_m)) {
+      const auto j = static_cast<std::size_t>(nb.id);
+      if (tree.reachable(nb.id) || dead_[j] || roadmap_.hasEdge(n.id, nb.id)) continue;
+      const EdgeState state = checkEdge(n.position_m, roadmap_.node(nb.id).position_m);
+      if (state == EdgeState::kBlocked) continue;
+      roadmap_.addEdge(n.id, nb.id);
+      edge_state_[static_cast<std::size_t>(n.id)].push_back(state);
+      edge_state_[j].push_back(state);
+      ++edges;
+    }
+  }
+  context_.log.debug("dep: bridged the reachable roadmap with " + std::to_string(edges) + " edges");
+  return edges;
+}
+
 // --- Trajectory generation (Eq. 2-3) ---
 
 DepPlanner::Candidate DepPlanner::makeCandidate(const ShortestPathTree& tree, NodeId goal,
@@ -762,6 +794,7 @@ PlanningResult DepPlanner::plan(const PlanningRequest& request, const Terminatio
   }
   if (max_gain < params_.min_goal_gain) {
     ShortestPathTree tight = search(request, true);
+    if (tight.size() != 0 && bridge(tight) > 0) tight = search(request, true);
     if (tight.size() != 0) {
       updateGains(tight, request.time_s, stop);
       const double tight_gain = reachableMaxGain(tight);

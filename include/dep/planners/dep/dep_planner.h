@@ -93,6 +93,7 @@ class DepPlanner final : public ExplorationPlanner {
   NodeId addNode(const Vec3& p);
   [[nodiscard]] bool liveNodeWithin(const Vec3& p, double radius_m) const;
   void buryNodes();
+  int bridge(const ShortestPathTree& tree);
   int sampleStage(const Aabb& region, const TerminationCondition& stop, std::vector<NodeId>& added);
   int gapFill(const Aabb& local, std::vector<NodeId>& added);
   int connect(const std::vector<NodeId>& added);
