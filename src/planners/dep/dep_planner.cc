@@ -69,6 +69,7 @@ void DepPlanner::clear() {
   zeroed_.clear();
   dead_.clear();
   suspects_.clear();
+  suspect_.clear();
   coverage_.clear();
   last_path_m_.clear();
   last_unrefined_.clear();
@@ -109,7 +110,9 @@ void DepPlanner::mapUpdated(const MapUpdate& update) {
     const Vec3 centre = (cell.cast<double>().array() + 0.5).matrix() * cell_m;
     for (const Neighbor& n : roadmap_.index().radius(centre, reach + 0.87 * cell_m)) {
       for (EdgeState& s : edge_state_[static_cast<std::size_t>(n.id)]) s = EdgeState::kDirty;
-      suspects_.push_back(n.id);
+      char& flagged = suspect_[static_cast<std::size_t>(n.id)];
+      if (!flagged) suspects_.push_back(n.id);
+      flagged = 1;
     }
   }
 }
@@ -121,6 +124,7 @@ NodeId DepPlanner::addNode(const Vec3& p) {
   edge_state_.emplace_back();
   zeroed_.push_back(0);
   dead_.push_back(0);
+  suspect_.push_back(0);
   return id;
 }
 
@@ -136,10 +140,10 @@ void DepPlanner::buryNodes() {
   // voxel seen as free through its open part, then hit often enough. Such a node and its edges
   // are out of use (until it fits again), and the voxels it covered are open to the gap fill
   // again, so a new node can take its place; otherwise the spot stays without a usable node.
-  std::sort(suspects_.begin(), suspects_.end());
-  suspects_.erase(std::unique(suspects_.begin(), suspects_.end()), suspects_.end());
+  std::sort(suspects_.begin(), suspects_.end());  // id order, so the run is deterministic
   for (NodeId id : suspects_) {
     const auto i = static_cast<std::size_t>(id);
+    suspect_[i] = 0;
     const bool dead = !tight_->isFree(roadmap_.node(id).position_m);
     if (dead && !dead_[i] && !coverage_.empty()) {
       const OccupancyMap& map = *context_.map;

@@ -139,7 +139,8 @@ class DepPlanner final : public ExplorationPlanner {
   std::vector<std::vector<EdgeState>> edge_state_;  // parallel to roadmap_.neighbours(id)
   std::vector<char> zeroed_;                        // per node
   std::vector<char> dead_;        // per node: no longer fits the bare robot box (see buryNodes)
-  std::vector<NodeId> suspects_;  // nodes near occupancy flips since the last buryNodes()
+  std::vector<NodeId> suspects_;  // nodes near occupancy flips since the last buryNodes(), once
+  std::vector<char> suspect_;     // per node: listed in suspects_
   static constexpr std::uint8_t kUncovered = 0, kCovered = 1, kNoFit = 2;
   std::vector<std::uint8_t> coverage_;  // per map voxel: gap-fill state (see gapFill)
   std::vector<Vec3> last_path_m_;       // waypoints of the last trajectory
