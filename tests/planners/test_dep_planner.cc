@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <numbers>
 
 #include "../planning/planning_maps.h"
@@ -20,16 +21,37 @@
 namespace dep {
 namespace {
 
-// Obstacles that move exactly as scripted (constant velocity, fixed box).
+// Obstacles that move exactly as scripted (constant velocity, fixed box). With growth_mps > 0
+// the predicted boxes grow in xy like the tracker's (uncertainty, capped at max_growth_m).
 class ScriptedObstacles final : public ObstaclePredictor {
  public:
   std::vector<TrackedObstacle> list;
+  double growth_mps = 0.0;
+  double max_growth_m = 1.0;
   [[nodiscard]] const std::vector<TrackedObstacle>& obstacles() const override { return list; }
   [[nodiscard]] Aabb predictBox(const TrackedObstacle& o, double time_s) const override {
-    const Vec3 c = o.position_m + o.velocity_mps * std::max(0.0, time_s - o.stamp_s);
-    return {c - o.half_extent_m, c + o.half_extent_m};
+    const double dt = std::max(0.0, time_s - o.stamp_s);
+    const Vec3 c = o.position_m + o.velocity_mps * dt;
+    const double g = std::min(growth_mps * dt, max_growth_m);
+    const Vec3 half = o.half_extent_m + Vec3(g, g, 0.0);
+    return {c - half, c + half};
   }
 };
+
+// Smallest gap between the robot box (half extents `half`) moving as `at` and the obstacle's box
+// moving exactly at its scripted velocity (no growth), over [0, horizon_s].
+double nominalGap(const TrackedObstacle& o, const Vec3& half, double horizon_s,
+                  const std::function<Vec3(double)>& at) {
+  double gap = 1e9;
+  for (double t = 0.0; t <= horizon_s + 1e-9; t += 0.05) {
+    const Vec3 p = at(t);
+    const Vec3 c = o.position_m + o.velocity_mps * t;
+    const Aabb box{c - o.half_extent_m, c + o.half_extent_m};
+    const Vec3 d = (box.min - (p + half)).cwiseMax((p - half) - box.max).cwiseMax(Vec3::Zero());
+    gap = std::min(gap, d.norm());
+  }
+  return gap;
+}
 
 struct World {
   Aabb bounds{Vec3(0, 0, 0), Vec3(12, 8, 3)};
@@ -251,6 +273,42 @@ TEST(DepPlanner, ReplanAvoidsPredictedObstacleWithoutSamplingOrEvaluating) {
   }
 }
 
+TEST(DepPlanner, EvadeStepsOutOfAFastWalkersLane) {
+  // A person walking at 0.9 m/s (three times the drone's top speed) straight at a hovering
+  // robot, 2.5 m away, with predicted boxes that grow like the tracker's: every roadmap path is
+  // threatened, and the grown boxes soon cover every option. The escape must still leave the
+  // person's lane in time (no contact with the person's true motion), which staying put does not.
+  const Vec3 start(6, 4, 1.2);
+  World w({start});
+  w.obstacles.growth_mps = 0.5;
+  DepPlanner planner(noRefine());
+  planner.setup(w.context);
+  ASSERT_EQ(planner.plan(requestAt(start), {}).status, PlanningStatus::kTrajectory);
+  TrackedObstacle o;
+  o.id = 1;
+  o.position_m = Vec3(8.5, 4.0, 0.9);
+  o.velocity_mps = Vec3(-0.9, 0.0, 0.0);
+  o.half_extent_m = Vec3(0.25, 0.25, 0.9);
+  o.confirmed = true;
+  w.obstacles.list = {o};
+  const Vec3 half = w.collision->halfExtent_m();
+  const double horizon = planner.params().threat.horizon_s;
+  ASSERT_EQ(nominalGap(o, half, horizon, [&](double) { return start; }), 0.0)
+      << "the scripted person must run into a hovering robot";
+  PlanningRequest req = requestAt(start);
+  req.replan = true;
+  const PlanningResult r = planner.plan(req, {});
+  ASSERT_EQ(r.status, PlanningStatus::kTrajectory) << r.message;
+  const std::vector<Pose> rest(r.trajectory.waypoints.begin() + 1, r.trajectory.waypoints.end());
+  const TrajectoryProfile prof = TrajectoryProfile::fromWaypoints(
+      RobotParams{}, MotionModelParams{}, MotionState{start}, rest);
+  const double gap =
+      nominalGap(o, half, horizon, [&](double t) { return prof.sample(t).position_m; });
+  EXPECT_GT(gap, 0.05) << r.message << ", to " << rest.back().position_m.transpose();
+  for (double t = 0.0; t <= prof.duration_s(); t += 0.05)
+    EXPECT_TRUE(w.collision->isFree(prof.sample(t).position_m)) << "t = " << t;
+}
+
 TEST(DepPlanner, LowYieldGoalsAreZeroedWithTheirNeighbourhood) {
   // The map never changes, so a trajectory flown to its goal reveals nothing of the gain it was
   // chosen for: the goal and every node within low_yield_radius_m of it are zeroed. A call from
@@ -340,6 +398,16 @@ TEST(DepPlanner, ParamsRoundTripAndErrorsNameTheField) {
     FAIL();
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("dep.d_max_m"), std::string::npos) << e.what();
+  }
+  p.evade.speed_spread = 0.25;
+  EXPECT_DOUBLE_EQ(DepParams::fromParams(p.toParams()).evade.speed_spread, 0.25);
+  ParamSet spread;
+  spread.set("evade.speed_spread", "1.5");
+  try {
+    (void)DepParams::fromParams(spread);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("dep.evade.speed_spread"), std::string::npos) << e.what();
   }
 }
 

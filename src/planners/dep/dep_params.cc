@@ -62,6 +62,9 @@ void visit(DepParams& p, const FieldVisitor& v) {
   v.real("threat.step_s", p.threat.step_s);
   v.real("threat.margin_m", p.threat.margin_m);
   v.real("evade_radius_m", p.evade_radius_m);
+  v.real("evade.safe_gap_m", p.evade.safe_gap_m);
+  v.real("evade.speed_spread", p.evade.speed_spread);
+  v.real("evade.top_speed_mps", p.evade.top_speed_mps);
   v.flag("people.enabled", p.people.enabled);
   v.real("people.height_m", p.people.height_m);
   v.real("people.clearance_m", p.people.clearance_m);
@@ -137,7 +140,14 @@ void DepParams::validate(const std::string& prefix) const {
   optimizer.validate(f + "optimizer");
   threat.validate(f + "threat");
   requirePositive(evade_radius_m, f + "evade_radius_m");
+  evade.validate(f + "evade");
   people.validate(f + "people");
+}
+
+void EvadeParams::validate(const std::string& prefix) const {
+  requireInRange(safe_gap_m, 0.0, 10.0, prefix + ".safe_gap_m");
+  requireInRange(speed_spread, 0.0, 1.0, prefix + ".speed_spread");
+  requireInRange(top_speed_mps, 0.0, 10.0, prefix + ".top_speed_mps");
 }
 
 DepParams DepParams::fromParams(const ParamSet& params) {

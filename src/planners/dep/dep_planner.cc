@@ -660,11 +660,13 @@ bool DepPlanner::threatened(const std::vector<Pose>& waypoints,
   const TrajectoryProfile profile = flownProfile(waypoints, request);
   // The vehicle flies the blended profile, not the polyline: in flight it first runs on along
   // its current direction (the lead-in), which no segment check covered. Sample it (at most
-  // 5 cm apart) against the bare robot box, skipping the robot's own surroundings.
+  // 5 cm apart) against the bare robot box, skipping the robot's own surroundings if the robot
+  // itself does not fit there (its voxels may not be known free yet).
+  const bool start_free = tight_->isFree(start);
   const double dt = 0.05 / context_.robot.max_speed_mps;
   for (double t = 0.0; t <= profile.duration_s() + dt; t += dt) {
     const Vec3 p = profile.sample(t).position_m;
-    if ((p - start).norm() < 0.3) continue;
+    if (!start_free && (p - start).norm() < 0.3) continue;
     if (!tight_->isFree(p)) {
       context_.log.debug("dep: flown profile leaves free space at t = " + std::to_string(t) +
                          " s; path rejected");
@@ -919,51 +921,95 @@ PlanningResult DepPlanner::replan(const PlanningRequest& request) {
   return evade(request, tree);
 }
 
-double DepPlanner::profileClearance(const std::vector<Pose>& waypoints,
-                                    const PlanningRequest& request) const {
-  // How well the profile the vehicle would fly keeps clear of the predicted obstacle boxes: the
-  // gap to the nearest one (capped at 1 m) integrated over the horizon [m s]; -infinity if it
-  // leaves free space with the safety margin (an escape may fly where the camera does not look).
-  // The smallest gap alone is no ranking (the predicted boxes grow over the horizon until every
-  // option touches one), nor is the time of the first conflict (an obstacle already within the
-  // margin makes it zero for every option, moving away or not).
+DepPlanner::EscapeScore DepPlanner::escapeScore(const std::vector<Pose>& waypoints,
+                                                const PlanningRequest& request) const {
+  // Two measures of the profile the vehicle would fly, over the threat horizon:
+  // - penalty: how deep it comes into the zone of width `safe` around where each obstacle may
+  //   be, squared and integrated [m^2 s]. People walk straight lines, faster than the drone
+  //   flies, and a young track's speed is often underestimated: at time t the obstacle's box may
+  //   be anywhere along its heading between (1 - spread) and max((1 + spread), top) times its
+  //   speed estimate times t. Out of that lane is a sidestep; along it the person catches up.
+  // - clearance: the gap to the nearest predicted box (grown with uncertainty, capped at 1 m)
+  //   integrated [m s], to rank options that all keep out of the lanes.
+  // Both are +infinity / -infinity if the profile leaves free space with the safety margin (an
+  // escape may fly where the camera does not look).
+  EscapeScore score;
   const Vec3 start = request.current.position_m;
   const TrajectoryProfile profile = flownProfile(waypoints, request);
-  const Vec3 half = context_.collision->halfExtent_m() + Vec3::Constant(params_.threat.margin_m);
+  const Vec3 bare = context_.collision->halfExtent_m();
+  const Vec3 half = bare + Vec3::Constant(params_.threat.margin_m);
+  const double safe = params_.threat.margin_m + params_.evade.safe_gap_m;
   const double now = request.time_s;
   const double dt = params_.threat.step_s;
-  double score = 0.0;
+  const bool start_free = tight_->isFree(start);
+  constexpr double kLaneStep_m = 0.2;      // spacing of the boxes sampled along a lane
+  constexpr double kStationary_mps = 0.2;  // below this a track is taken to stand still
   for (double t = 0.0; t <= params_.threat.horizon_s + 1e-9; t += dt) {
     const Vec3 p = profile.sample(t).position_m;
-    if ((p - start).norm() >= 0.3 && !context_.collision->isFree(p)) return -kInf;
+    // Near the start the bare box: the robot may stand closer to a surface than the margin.
+    const bool near_start = (p - start).norm() < 0.3;
+    if (near_start ? (start_free && !tight_->isFree(p)) : !context_.collision->isFree(p)) {
+      score.penalty = kInf;
+      score.clearance = -kInf;
+      return score;
+    }
     const Aabb robot{p - half, p + half};
+    const Aabb body{p - bare, p + bare};
     double gap_now = 1.0;
+    double lane_gap = kInf;
     for (const TrackedObstacle& o : context_.obstacles->obstacles()) {
       gap_now = std::min(gap_now, robot.distance(context_.obstacles->predictBox(o, now + t)));
+      const double tau = std::max(0.0, now + t - o.stamp_s);
+      const double speed = o.velocity_mps.head<2>().norm();
+      Vec3 heading = Vec3::Zero();
+      double lo = 0.0;
+      double hi = 0.0;
+      if (speed >= kStationary_mps) {
+        heading = o.velocity_mps / speed;
+        lo = (1.0 - params_.evade.speed_spread) * speed * tau;
+        hi =
+            std::max((1.0 + params_.evade.speed_spread) * speed, params_.evade.top_speed_mps) * tau;
+      }
+      const int n = 1 + static_cast<int>(std::ceil((hi - lo) / kLaneStep_m));
+      for (int k = 0; k < n; ++k) {
+        const double along = n == 1 ? lo : lo + (hi - lo) * k / (n - 1);
+        const Vec3 c = o.position_m + heading * along;
+        lane_gap =
+            std::min(lane_gap, body.distance(Aabb{c - o.half_extent_m, c + o.half_extent_m}));
+      }
     }
-    score += gap_now * dt;
+    const double depth = std::max(0.0, safe - lane_gap);
+    score.penalty += depth * depth * dt;
+    score.clearance += gap_now * dt;
   }
   return score;
 }
 
 PlanningResult DepPlanner::evade(const PlanningRequest& request, const ShortestPathTree&) {
   // No goal is safe. Best effort, because hovering in a person's way is the worst answer: fly to
-  // the nearby node whose motion keeps the most clearance from the predicted obstacle boxes (see
-  // profileClearance), if that beats staying put by 0.1 m s. Paths are searched on the static map
-  // here: the dynamic edge filter would also cut off the ways out.
+  // the nearby node or the short straight hop that keeps out of the obstacles' way best (see
+  // escapeScore): the least penalty, then the most clearance. It must beat staying put, by any
+  // penalty or else by 0.1 m s of clearance. Paths are searched on the static map here: the
+  // dynamic edge filter would also cut off the ways out.
   PlanningResult r;
   r.status = PlanningStatus::kNoSafePath;
   r.message = "no path keeps clear of the moving obstacles better than hovering";
   if (context_.obstacles == nullptr || context_.obstacles->obstacles().empty()) return r;
   ShortestPathTree tree = search(request, false, false);
   if (tree.size() == 0) tree = search(request, true, false);
-  const double hover = profileClearance({request.current}, request);
-  double best_clearance = hover;
+  const EscapeScore hover = escapeScore({request.current}, request);
+  EscapeScore best_score = hover;
   std::optional<Candidate> best;
+  const auto better = [](const EscapeScore& a, const EscapeScore& b, double clearance_step) {
+    constexpr double kPenaltyTol = 0.01;  // [m^2 s]: 0.1 m into a lane for a second
+    if (a.penalty < b.penalty - kPenaltyTol) return true;
+    if (a.penalty > b.penalty + kPenaltyTol) return false;
+    return a.clearance > b.clearance + clearance_step;
+  };
   const auto consider = [&](Candidate c) {
-    const double clearance = profileClearance(c.waypoints, request);
-    if (clearance > best_clearance + 1e-6) {
-      best_clearance = clearance;
+    const EscapeScore s = escapeScore(c.waypoints, request);
+    if (better(s, best_score, 1e-6)) {
+      best_score = s;
       best = std::move(c);
     }
   };
@@ -992,16 +1038,20 @@ PlanningResult DepPlanner::evade(const PlanningRequest& request, const ShortestP
       }
     }
   }
-  context_.log.debug("dep: evade: " + std::to_string(tree.size() == 0 ? 0 : 1) +
-                     " tree, hover gap " + std::to_string(hover) + " m, best gap " +
-                     std::to_string(best_clearance) + " m");
-  if (!best || best_clearance < hover + 0.1) return r;
+  char line[200];
+  std::snprintf(line, sizeof(line),
+                "dep: evade: hover penalty %.3f m^2 s, clearance %.2f m s; best %.3f, %.2f (%s)",
+                hover.penalty, hover.clearance, best_score.penalty, best_score.clearance,
+                best ? "fly" : "hover");
+  context_.log.debug(line);
+  if (!best || !better(best_score, hover, 0.1)) return r;
   PlanningRequest no_refine = request;
   no_refine.replan = true;
   PlanningResult out = finish(no_refine, std::move(*best), false);
   out.message = "evading moving obstacles";
   out.stats.emplace_back("evade", 1.0);
-  out.stats.emplace_back("evade_clearance_ms", best_clearance);
+  out.stats.emplace_back("evade_penalty", best_score.penalty);
+  out.stats.emplace_back("evade_clearance_ms", best_score.clearance);
   return out;
 }
 

@@ -37,6 +37,22 @@ struct PeopleParams {
   void validate(const std::string& prefix) const;
 };
 
+/// How escapes from moving obstacles are scored (DepPlanner::evade, docs/dep-planner.md).
+struct EvadeParams {
+  /// An escape keeps this far beyond threat.margin_m out of the obstacles' lanes where it can
+  /// [m], default 0.3.
+  double safe_gap_m = 0.3;
+  /// A track may move up to this fraction slower or faster than its speed estimate, default 0.5.
+  double speed_spread = 0.5;
+  /// ... and a moving track may walk at least this fast [m/s], default 1.0 (a brisk walk; young
+  /// tracks' estimates run low).
+  double top_speed_mps = 1.0;
+
+  /// Throws ConfigError naming the field (prefixed by `prefix`): safe_gap_m in [0, 10],
+  /// speed_spread in [0, 1], top_speed_mps in [0, 10].
+  void validate(const std::string& prefix) const;
+};
+
 /// Every setting of DepPlanner. Defaults are the paper's values (Table I) where it gives one.
 struct DepParams {
   // --- Incremental roadmap (Alg. 1-2) ---
@@ -104,6 +120,7 @@ struct DepParams {
   ThreatParams threat;
   /// When no goal can be reached safely, flee to a node within this path distance [m], default 4.
   double evade_radius_m = 4.0;
+  EvadeParams evade;    ///< how escapes are scored (not in the paper)
   PeopleParams people;  ///< exposure pricing once people are seen (not in the paper)
 
   /// The paper's Table I values (identical to the defaults).

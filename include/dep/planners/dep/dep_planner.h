@@ -116,7 +116,11 @@ class DepPlanner final : public ExplorationPlanner {
                                 const PlanningRequest& request) const;
   [[nodiscard]] TrajectoryProfile flownProfile(const std::vector<Pose>& waypoints,
                                                const PlanningRequest& request) const;
-  [[nodiscard]] double profileClearance(const std::vector<Pose>& waypoints,
+  struct EscapeScore {
+    double penalty = 0.0;    // [m^2 s], lower is better
+    double clearance = 0.0;  // [m s], higher is better
+  };
+  [[nodiscard]] EscapeScore escapeScore(const std::vector<Pose>& waypoints,
                                         const PlanningRequest& request) const;
   PlanningResult replan(const PlanningRequest& request);
   PlanningResult evade(const PlanningRequest& request, const ShortestPathTree& tree);
