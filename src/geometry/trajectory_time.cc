@@ -67,7 +67,13 @@ void MotionModelParams::validate(const std::string& prefix) const {
 
 TrajectoryProfile TrajectoryProfile::build(const RobotParams& robot, const MotionModelParams& model,
                                            const std::vector<Vec4>& nodes, double start_speed,
-                                           const std::vector<int>& waypoint_nodes) {
+                                           const std::vector<int>& waypoint_nodes, bool arc_start,
+                                           bool* feasible) {
+  if (feasible != nullptr) *feasible = true;
+  const auto infeasible = [&]() {
+    if (feasible != nullptr) *feasible = false;
+    return TrajectoryProfile();
+  };
   TrajectoryProfile prof;
   prof.rho_ = robot.max_speed_mps / robot.max_yaw_rate_radps;
   prof.end_ = nodes.back();
@@ -111,16 +117,28 @@ TrajectoryProfile TrajectoryProfile::build(const RobotParams& robot, const Motio
       c.max_speed = std::min(lim[k - 1].speed, lim[k].speed);
       continue;
     }
-    if (tol <= 0.0 || c.theta > std::numbers::pi - kAngleEps) continue;  // stop
+    const bool start_arc = arc_start && k == 1;
+    if (start_arc && (c.theta > std::numbers::pi - kAngleEps || len[0] > 0.5 * len[1])) {
+      return infeasible();
+    }
+    if (!start_arc && (tol <= 0.0 || c.theta > std::numbers::pi - kAngleEps)) continue;  // stop
     const double half = 0.5 * c.theta;
-    // The arc's midpoint is r (1 / cos(half) - 1) from the node; make that the tolerance.
-    const double s4 = std::sin(0.5 * half);
-    double r = tol * std::cos(half) / (2.0 * s4 * s4);
-    double t = r * std::tan(half);
-    const double t_cap = 0.5 * std::min(len[k - 1], len[k]);
-    if (t > t_cap) {
-      t = t_cap;
+    double r = 0.0;
+    double t = 0.0;
+    if (start_arc) {
+      // The arc begins where the vehicle is: its tangent length is the whole first segment.
+      t = len[0];
       r = t / std::tan(half);
+    } else {
+      // The arc's midpoint is r (1 / cos(half) - 1) from the node; make that the tolerance.
+      const double s4 = std::sin(0.5 * half);
+      r = tol * std::cos(half) / (2.0 * s4 * s4);
+      t = r * std::tan(half);
+      const double t_cap = 0.5 * std::min(len[k - 1], len[k]);
+      if (t > t_cap) {
+        t = t_cap;
+        r = t / std::tan(half);
+      }
     }
     if (r * c.theta < kLengthEps) continue;  // stop
     c.kind = Corner::kArc;
@@ -160,6 +178,10 @@ TrajectoryProfile TrajectoryProfile::build(const RobotParams& robot, const Motio
   for (int k = 1; k < m; ++k) {
     w[k] =
         std::min(w[k], std::sqrt(w[k - 1] * w[k - 1] + 2.0 * lim[k - 1].accel * straight[k - 1]));
+  }
+  // An arc start has no straight part to brake on: it must be flown at the start speed.
+  if (arc_start && (m < 2 || corner[1].kind != Corner::kArc || w[1] < w[0] - 1e-9)) {
+    return infeasible();
   }
 
   double t = 0.0;
@@ -248,12 +270,80 @@ std::vector<Vec4> startNodes(const RobotParams& robot, double rho, const MotionS
 
 }  // namespace
 
+bool TrajectoryProfile::arcStart(const RobotParams& robot, const MotionModelParams& model,
+                                 double rho, const MotionState& start,
+                                 const std::vector<Pose>& waypoints, TrajectoryProfile& out) {
+  const Vec4 x0(start.position_m.x(), start.position_m.y(), start.position_m.z(),
+                rho * start.yaw_rad);
+  const Vec4 vel(start.velocity_mps.x(), start.velocity_mps.y(), start.velocity_mps.z(),
+                 rho * start.yaw_rate_radps);
+  const double v_raw = vel.norm();
+  if (v_raw <= kSpeedEps) return false;
+  const Vec4 e = vel / v_raw;
+  const Limits lim = lineLimits(robot, rho, e);
+  const double v = std::min(v_raw, lim.speed);
+  // The waypoints as 4-D nodes (yaw unwrapped along the shortest turn from the previous one).
+  std::vector<Vec4> rest;
+  std::vector<int> waypoint_rest(waypoints.size());
+  double yaw_prev = start.yaw_rad;
+  Vec4 prev = x0;
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    const double yaw = yaw_prev + wrapAngle(waypoints[i].yaw_rad - yaw_prev);
+    const Vec3& p = waypoints[i].position_m;
+    const Vec4 x(p.x(), p.y(), p.z(), rho * yaw);
+    if ((x - prev).norm() > kLengthEps) {
+      rest.push_back(x);
+      prev = x;
+    }
+    waypoint_rest[i] = static_cast<int>(rest.size()) - 1;
+    yaw_prev = yaw;
+  }
+  if (rest.empty()) return false;
+  constexpr double kMaxTurn = 150.0 * std::numbers::pi / 180.0;
+  // Radii from speed^2 / accel up: the arc's own limits (yaw, its 4-D shape) may need more.
+  for (const double factor : {1.05, 1.5, 2.5, 4.0}) {
+    const double radius = factor * v * v / lim.accel;
+    // The lead node L = x0 + t e with t = radius * tan(theta / 2), theta the turn at L towards
+    // the first waypoint (which moves with L: a few fixed-point steps).
+    double t = 0.0;
+    bool ok = true;
+    for (int it = 0; it < 4 && ok; ++it) {
+      const Vec4 to = rest.front() - (x0 + t * e);
+      const double d = to.norm();
+      if (d <= kLengthEps) {
+        ok = false;
+        break;
+      }
+      const double theta = std::acos(std::clamp(e.dot(to / d), -1.0, 1.0));
+      if (theta > kMaxTurn) ok = false;
+      t = radius * std::tan(0.5 * theta);
+    }
+    if (!ok || t <= kLengthEps) return false;  // straight ahead needs no arc; the lead-in copes
+    std::vector<Vec4> nodes{x0, x0 + t * e};
+    nodes.insert(nodes.end(), rest.begin(), rest.end());
+    std::vector<int> waypoint_nodes(waypoints.size());
+    for (std::size_t i = 0; i < waypoints.size(); ++i)
+      waypoint_nodes[i] = waypoint_rest[i] < 0 ? 0 : waypoint_rest[i] + 2;
+    bool feasible = false;
+    TrajectoryProfile prof = build(robot, model, nodes, v, waypoint_nodes, true, &feasible);
+    if (feasible) {
+      out = std::move(prof);
+      return true;
+    }
+  }
+  return false;
+}
+
 TrajectoryProfile TrajectoryProfile::fromWaypoints(const RobotParams& robot,
                                                    const MotionModelParams& model,
                                                    const MotionState& start,
                                                    const std::vector<Pose>& waypoints) {
   if (waypoints.empty()) return brake(robot, model, start);
   const double rho = robot.max_speed_mps / robot.max_yaw_rate_radps;
+  {
+    TrajectoryProfile turned;
+    if (arcStart(robot, model, rho, start, waypoints, turned)) return turned;
+  }
   double speed = 0.0;
   std::vector<Vec4> nodes = startNodes(robot, rho, start, &speed);
   std::vector<int> waypoint_nodes(waypoints.size());

@@ -284,6 +284,63 @@ TEST(Vehicle, ReplanningInFlightKeepsVelocityContinuous) {
   }
 }
 
+TEST(Vehicle, TurnsAtOnceWhenCommandedAgainEveryFrame) {
+  // Flying +x at full speed, the vehicle is sent every 0.1 s (a replan per camera frame) to a
+  // point 1.2 m to its left. It must be turning from the first command: each new command starts
+  // from the state the last one reached, so a start that first ran on straight would never turn.
+  const RobotParams r;
+  Vehicle veh(r, pose(0, 0, 1));
+  veh.setTrajectory({pose(20, 0, 1)});
+  std::vector<Sample> all{{0.0, veh.state()}};
+  double t = 0.0;
+  const auto stepFor = [&](double duration_s) {
+    for (double end = t + duration_s - 1e-9; t < end;) {
+      veh.step(0.02);
+      t += 0.02;
+      all.push_back({t, veh.state()});
+    }
+  };
+  stepFor(3.0);
+  ASSERT_NEAR(veh.velocity_mps().norm(), r.max_speed_mps, 1e-9);
+  const Vec3 target = veh.pose().position_m + Vec3(0.0, 1.2, 0.0);
+  const double x0 = veh.pose().position_m.x();
+  for (int frame = 0; frame < 30; ++frame) {
+    veh.setTrajectory({pose(target.x(), target.y(), target.z())});
+    stepFor(0.1);
+  }
+  expectWithinLimits(all, r, 0.02);
+  // 3 s later the vehicle is well on its way left and has not run on along x.
+  EXPECT_GT(veh.pose().position_m.y(), 0.5);
+  EXPECT_LT(veh.pose().position_m.x() - x0, 0.4);
+}
+
+TEST(Vehicle, ReplanningEveryFrameStaysWithinTheLimits) {
+  const RobotParams r;
+  Rng rng(78);
+  for (int trial = 0; trial < 10; ++trial) {
+    Vehicle veh(r, pose(0, 0, 1));
+    std::vector<Sample> all{{0.0, veh.state()}};
+    double t = 0.0;
+    for (int frame = 0; frame < 100; ++frame) {
+      // Mostly small changes of mind, now and then a new goal anywhere (often behind).
+      const bool jump = rng.uniform(0, 1) < 0.1;
+      const Vec3 p = veh.pose().position_m;
+      const Pose goal = jump ? pose(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(0.5, 2),
+                                    rng.uniform(-3, 3))
+                             : pose(p.x() + rng.uniform(-1, 1), p.y() + rng.uniform(-1, 1),
+                                    std::clamp(p.z() + rng.uniform(-0.3, 0.3), 0.5, 2.0),
+                                    veh.pose().yaw_rad + rng.uniform(-0.5, 0.5));
+      veh.setTrajectory({goal});
+      for (int i = 0; i < 5; ++i) {
+        veh.step(0.02);
+        t += 0.02;
+        all.push_back({t, veh.state()});
+      }
+    }
+    expectWithinLimits(all, r, 0.02);
+  }
+}
+
 TEST(Vehicle, DeterministicAndValidated) {
   const RobotParams r;
   Vehicle a(r, pose(0, 0, 1));

@@ -21,9 +21,14 @@
 /// are bounded (jerk is not modelled). A straight segment therefore takes about max(length /
 /// max_speed, |dyaw| / max_yaw_rate) plus acceleration time.
 ///
-/// A start state that is moving (re-planning in flight) first continues along its current 4-D
-/// direction for twice its braking distance (a lead-in, at most 0.18 m at the default limits) and
-/// then blends onto the path, so velocity stays continuous.
+/// A start state that is moving (re-planning in flight) turns onto the path at once where it can:
+/// an arc tangent to the current 4-D direction, starting where the vehicle is, at the current
+/// speed (radius about speed^2 / max_accel), then straight on to the first waypoint. Where that
+/// does not fit (a turn of more than 150 degrees, a first waypoint too close, a limit the arc would
+/// break), it first continues along its current direction for twice its braking distance (a
+/// lead-in, at most 0.18 m at the default limits) and then blends onto the path. Velocity stays
+/// continuous either way. (With the lead-in alone, a vehicle commanded again every frame would
+/// never leave its current direction.)
 
 #include <string>
 #include <vector>
@@ -107,9 +112,16 @@ class TrajectoryProfile {
     double accel = 0.0;  // d2s/dt2 during the phase [m/s^2]
   };
 
+  // With arc_start, the corner at nodes[1] is an arc beginning at nodes[0] (the vehicle turns at
+  // once, at start_speed); *feasible is false if that cannot be flown within the limits.
   static TrajectoryProfile build(const RobotParams& robot, const MotionModelParams& model,
                                  const std::vector<Vec4>& nodes, double start_speed,
-                                 const std::vector<int>& waypoint_nodes);
+                                 const std::vector<int>& waypoint_nodes, bool arc_start = false,
+                                 bool* feasible = nullptr);
+  // The turn-at-once start for a moving `start` (see the file comment); false if it does not fit.
+  static bool arcStart(const RobotParams& robot, const MotionModelParams& model, double rho,
+                       const MotionState& start, const std::vector<Pose>& waypoints,
+                       TrajectoryProfile& out);
   MotionState evaluate(const Phase& ph, double tau) const;
 
   double rho_ = 1.0;  // metres of 4-D length per radian of yaw
