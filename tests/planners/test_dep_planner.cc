@@ -205,15 +205,19 @@ TEST(DepPlanner, TerminatesAfterIterationsWithoutNewNodes) {
   p.min_goal_gain = 1.0;
   DepPlanner planner(p);
   planner.setup(w.context);
-  // The map never changes: sampling saturates, and after 3 calls in a row without a new node
-  // the planner declares completion (and not before).
+  // The map never changes: sampling saturates, and after 3 trajectories flown to their goals in
+  // a row without a new node the planner declares completion (and not before). The robot plans
+  // each time from the goal of the previous trajectory.
   std::vector<int> new_nodes;
   PlanningStatus status = PlanningStatus::kTrajectory;
+  Vec3 at(3, 4, 1.2);
   for (int i = 0; i < 30 && status != PlanningStatus::kComplete; ++i) {
-    status = planner.plan(requestAt(Vec3(3, 4, 1.2), 0.0, i), {}).status;
+    const PlanningResult r = planner.plan(requestAt(at, 0.0, i), {});
+    status = r.status;
     new_nodes.push_back(planner.lastIteration().new_nodes);
     if (status != PlanningStatus::kComplete) {
-      EXPECT_EQ(status, PlanningStatus::kTrajectory);
+      ASSERT_EQ(status, PlanningStatus::kTrajectory);
+      at = r.trajectory.waypoints.back().position_m;
     }
   }
   ASSERT_EQ(status, PlanningStatus::kComplete);
@@ -222,6 +226,24 @@ TEST(DepPlanner, TerminatesAfterIterationsWithoutNewNodes) {
   const std::size_t n = new_nodes.size();
   for (std::size_t i = n - 3; i < n; ++i) EXPECT_EQ(new_nodes[i], 0) << i;
   EXPECT_GT(new_nodes[n - 4] + (n == 4 ? 1 : 0), 0) << "completed late";
+}
+
+TEST(DepPlanner, TrajectoriesCutShortDoNotCountTowardsTermination) {
+  // The same, but every trajectory is cut short (people in the way): the robot plans again from
+  // where it started. That shows nothing about what is left, so it never completes this way.
+  World w({Vec3(3, 4, 1.2)});
+  DepParams p = noRefine();
+  p.termination_iterations = 3;
+  p.min_goal_gain = 1.0;
+  DepPlanner planner(p);
+  planner.setup(w.context);
+  int without_new_nodes = 0;
+  for (int i = 0; i < 30; ++i) {
+    const PlanningResult r = planner.plan(requestAt(Vec3(3, 4, 1.2), 0.0, i), {});
+    ASSERT_EQ(r.status, PlanningStatus::kTrajectory) << "call " << i << ": " << r.message;
+    without_new_nodes += planner.lastIteration().new_nodes == 0 ? 1 : 0;
+  }
+  EXPECT_GE(without_new_nodes, 10) << "sampling should have saturated";
 }
 
 TEST(DepPlanner, ReplanAvoidsPredictedObstacleWithoutSamplingOrEvaluating) {

@@ -745,7 +745,9 @@ PlanningResult DepPlanner::plan(const PlanningRequest& request, const Terminatio
   // The low-yield rule: judge the last trajectory once the robot has reached its goal (one cut
   // short by people or by a failed check proves nothing).
   const std::int64_t known = context_.map->knownCount();
-  if (outing_.active && (request.current.position_m - outing_.goal_m).norm() < 0.3) {
+  const bool reached_goal =
+      outing_.active && (request.current.position_m - outing_.goal_m).norm() < 0.3;
+  if (reached_goal) {
     const auto revealed = static_cast<double>(known - outing_.known);
     const bool low = revealed < params_.low_yield_ratio * outing_.gain &&
                      revealed < params_.low_yield_fraction * static_cast<double>(outing_.known);
@@ -768,11 +770,12 @@ PlanningResult DepPlanner::plan(const PlanningRequest& request, const Terminatio
   std::vector<NodeId> added;
   stats_.new_nodes = grow(request.current.position_m, stop, added);
   stats_.new_edges = connect(added);
-  // Only iterations after a flown trajectory count towards termination: hovering while people
-  // pass (or after a failed plan) cannot reveal anything new.
+  // Only iterations after a trajectory flown to its goal count towards termination: hovering
+  // while people pass, escapes and trajectories cut short cannot show that nothing is left (a
+  // uav_corridor run held at its start by crossing people ended `complete` at 14 % coverage).
   if (!added.empty()) {
     iterations_without_new_nodes_ = 0;
-  } else if (flew_since_last_plan_) {
+  } else if (flew_since_last_plan_ && reached_goal) {
     ++iterations_without_new_nodes_;
   }
   flew_since_last_plan_ = false;
