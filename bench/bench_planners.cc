@@ -19,23 +19,10 @@
 #include "dep/planning/collision_checker.h"
 #include "dep/planning/obstacle_predictor.h"
 #include "planning_maps.h"
+#include "scripted_obstacles.h"
 
 namespace dep {
 namespace {
-
-// Obstacles moving as scripted, boxes growing like the tracker's (0.5 m/s, at most 1 m).
-class ScriptedObstacles final : public ObstaclePredictor {
- public:
-  std::vector<TrackedObstacle> list;
-  [[nodiscard]] const std::vector<TrackedObstacle>& obstacles() const override { return list; }
-  [[nodiscard]] Aabb predictBox(const TrackedObstacle& o, double time_s) const override {
-    const double dt = std::max(0.0, time_s - o.stamp_s);
-    const Vec3 c = o.position_m + o.velocity_mps * dt;
-    const double g = std::min(0.5 * dt, 1.0);
-    const Vec3 half = o.half_extent_m + Vec3(g, g, 0.0);
-    return {c - half, c + half};
-  }
-};
 
 struct Hall {
   const Vec3 start{6, 8, 1.2};
@@ -44,21 +31,13 @@ struct Hall {
   std::unique_ptr<Esdf> esdf;
   std::unique_ptr<CollisionChecker> collision;
   Rng rng{7};
-  ScriptedObstacles obstacles;
+  test::ScriptedObstacles obstacles{{}, 0.5};  // boxes grow like the tracker's
   PlanningContext context;
 
   Hall() {
     Rng boxes(3);
     std::vector<char> truth = test::hallTruth(map, 20, boxes);
-    // Keep the start clear of the random boxes.
-    const VoxelBlockRange& r = map.range();
-    for (std::int64_t k = 0; k < r.count(); ++k) {
-      const VoxelIndex l = r.fromLinear(k) - r.min;
-      const bool wall = l.x() == 0 || l.y() == 0 || l.z() == 0 || l.x() == r.dims.x() - 1 ||
-                        l.y() == r.dims.y() - 1 || l.z() == r.dims.z() - 1;
-      if (!wall && (map.lattice().center(r.fromLinear(k)) - start).norm() < 1.0)
-        truth[static_cast<std::size_t>(k)] = 0;
-    }
+    test::clearAround(map, truth, {start}, 1.0);  // keep the start clear of the random boxes
     test::revealAround(map, truth, {start, Vec3(12, 8, 1.5)}, 4.0);
     esdf = std::make_unique<Esdf>(map);
     esdf->recompute(map);
@@ -96,14 +75,19 @@ void BM_DepFirstPlan(benchmark::State& state) {
 }
 BENCHMARK(BM_DepFirstPlan)->Unit(benchmark::kMillisecond);
 
+// Sets the planner up in `hall` and runs its first iteration; false (benchmark skipped) if that
+// gives no trajectory.
+bool firstPlan(benchmark::State& state, Hall& hall, DepPlanner& planner) {
+  planner.setup(hall.context);
+  if (planner.plan(hall.request(), {}).status == PlanningStatus::kTrajectory) return true;
+  state.SkipWithError("no first trajectory");
+  return false;
+}
+
 void BM_DepNextPlan(benchmark::State& state) {
   Hall hall;
   DepPlanner planner;
-  planner.setup(hall.context);
-  if (planner.plan(hall.request(), {}).status != PlanningStatus::kTrajectory) {
-    state.SkipWithError("no first trajectory");
-    return;
-  }
+  if (!firstPlan(state, hall, planner)) return;
   for (auto _ : state) {
     const PlanningResult r = planner.plan(hall.request(), {});
     benchmark::DoNotOptimize(r.trajectory.waypoints.data());
@@ -115,18 +99,9 @@ BENCHMARK(BM_DepNextPlan)->Unit(benchmark::kMillisecond);
 void BM_DepReplan(benchmark::State& state) {
   Hall hall;
   DepPlanner planner;
-  planner.setup(hall.context);
-  if (planner.plan(hall.request(), {}).status != PlanningStatus::kTrajectory) {
-    state.SkipWithError("no first trajectory");
-    return;
-  }
-  TrackedObstacle o;
-  o.id = 1;
-  o.position_m = hall.start + Vec3(2.5, 0.0, -0.3);
-  o.velocity_mps = Vec3(-0.9, 0.0, 0.0);
-  o.half_extent_m = Vec3(0.25, 0.25, 0.9);
-  o.confirmed = true;
-  hall.obstacles.list = {o};
+  if (!firstPlan(state, hall, planner)) return;
+  hall.obstacles.list = {
+      test::walkerTrack(1, hall.start + Vec3(2.5, 0.0, -0.3), Vec3(-0.9, 0.0, 0.0))};
   for (auto _ : state) {
     const PlanningResult r = planner.plan(hall.request(true), {});
     benchmark::DoNotOptimize(r.trajectory.waypoints.data());

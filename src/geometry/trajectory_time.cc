@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 
 #include "dep/core/config_error.h"
 
@@ -246,16 +247,39 @@ TrajectoryProfile TrajectoryProfile::build(const RobotParams& robot, const Motio
 
 namespace {
 
+// A motion state as a 4-D point and a 4-D velocity (yaw scaled by rho).
+Vec4 point4(double rho, const MotionState& s) {
+  return {s.position_m.x(), s.position_m.y(), s.position_m.z(), rho * s.yaw_rad};
+}
+Vec4 velocity4(double rho, const MotionState& s) {
+  return {s.velocity_mps.x(), s.velocity_mps.y(), s.velocity_mps.z(), rho * s.yaw_rate_radps};
+}
+
+// Appends `waypoints` to `nodes` as 4-D nodes (yaw unwrapped along the shortest turn from the
+// previous node; a waypoint within kLengthEps of the previous node merges into it). Returns each
+// waypoint's node index.
+std::vector<int> appendWaypoints(double rho, const std::vector<Pose>& waypoints,
+                                 std::vector<Vec4>& nodes) {
+  std::vector<int> waypoint_nodes(waypoints.size());
+  double yaw_prev = nodes.back()[3] / rho;
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    const double yaw = yaw_prev + wrapAngle(waypoints[i].yaw_rad - yaw_prev);
+    const Vec3& p = waypoints[i].position_m;
+    const Vec4 x(p.x(), p.y(), p.z(), rho * yaw);
+    if ((x - nodes.back()).norm() > kLengthEps) nodes.push_back(x);
+    waypoint_nodes[i] = static_cast<int>(nodes.size()) - 1;
+    yaw_prev = yaw;
+  }
+  return waypoint_nodes;
+}
+
 // The first path nodes for a profile starting in `start`: its pose and, when moving, a lead-in of
 // twice the braking distance along the current motion (so any corner can follow). Returns the
 // entry speed along the path through `speed`.
 std::vector<Vec4> startNodes(const RobotParams& robot, double rho, const MotionState& start,
                              double* speed) {
-  std::vector<Vec4> nodes;
-  nodes.emplace_back(start.position_m.x(), start.position_m.y(), start.position_m.z(),
-                     rho * start.yaw_rad);
-  const Vec4 vel(start.velocity_mps.x(), start.velocity_mps.y(), start.velocity_mps.z(),
-                 rho * start.yaw_rate_radps);
+  std::vector<Vec4> nodes{point4(rho, start)};
+  const Vec4 vel = velocity4(rho, start);
   *speed = vel.norm();
   if (*speed > kSpeedEps) {
     const Vec4 e = vel / *speed;
@@ -270,68 +294,49 @@ std::vector<Vec4> startNodes(const RobotParams& robot, double rho, const MotionS
 
 }  // namespace
 
-bool TrajectoryProfile::arcStart(const RobotParams& robot, const MotionModelParams& model,
-                                 double rho, const MotionState& start,
-                                 const std::vector<Pose>& waypoints, TrajectoryProfile& out) {
-  const Vec4 x0(start.position_m.x(), start.position_m.y(), start.position_m.z(),
-                rho * start.yaw_rad);
-  const Vec4 vel(start.velocity_mps.x(), start.velocity_mps.y(), start.velocity_mps.z(),
-                 rho * start.yaw_rate_radps);
+std::optional<TrajectoryProfile> TrajectoryProfile::arcStart(const RobotParams& robot,
+                                                             const MotionModelParams& model,
+                                                             double rho, const MotionState& start,
+                                                             const std::vector<Pose>& waypoints) {
+  const Vec4 vel = velocity4(rho, start);
   const double v_raw = vel.norm();
-  if (v_raw <= kSpeedEps) return false;
+  if (v_raw <= kSpeedEps) return std::nullopt;
   const Vec4 e = vel / v_raw;
   const Limits lim = lineLimits(robot, rho, e);
   const double v = std::min(v_raw, lim.speed);
-  // The waypoints as 4-D nodes (yaw unwrapped along the shortest turn from the previous one).
-  std::vector<Vec4> rest;
-  std::vector<int> waypoint_rest(waypoints.size());
-  double yaw_prev = start.yaw_rad;
-  Vec4 prev = x0;
-  for (std::size_t i = 0; i < waypoints.size(); ++i) {
-    const double yaw = yaw_prev + wrapAngle(waypoints[i].yaw_rad - yaw_prev);
-    const Vec3& p = waypoints[i].position_m;
-    const Vec4 x(p.x(), p.y(), p.z(), rho * yaw);
-    if ((x - prev).norm() > kLengthEps) {
-      rest.push_back(x);
-      prev = x;
-    }
-    waypoint_rest[i] = static_cast<int>(rest.size()) - 1;
-    yaw_prev = yaw;
-  }
-  if (rest.empty()) return false;
+  std::vector<Vec4> nodes{point4(rho, start)};
+  std::vector<int> waypoint_nodes = appendWaypoints(rho, waypoints, nodes);
+  if (nodes.size() < 2) return std::nullopt;
+  const Vec4 x0 = nodes[0];
+  const Vec4 first = nodes[1];
+  // The lead node L = x0 + t e with t = radius * tan(theta / 2), theta the turn at L towards the
+  // first waypoint (which moves with L: a few fixed-point steps); none for a turn over kMaxTurn.
   constexpr double kMaxTurn = 150.0 * std::numbers::pi / 180.0;
-  // Radii from speed^2 / accel up: the arc's own limits (yaw, its 4-D shape) may need more.
-  for (const double factor : {1.05, 1.5, 2.5, 4.0}) {
-    const double radius = factor * v * v / lim.accel;
-    // The lead node L = x0 + t e with t = radius * tan(theta / 2), theta the turn at L towards
-    // the first waypoint (which moves with L: a few fixed-point steps).
+  const auto leadDistance = [&](double radius) -> std::optional<double> {
     double t = 0.0;
-    bool ok = true;
-    for (int it = 0; it < 4 && ok; ++it) {
-      const Vec4 to = rest.front() - (x0 + t * e);
+    for (int it = 0; it < 4; ++it) {
+      const Vec4 to = first - (x0 + t * e);
       const double d = to.norm();
-      if (d <= kLengthEps) {
-        ok = false;
-        break;
-      }
-      const double theta = std::acos(std::clamp(e.dot(to / d), -1.0, 1.0));
-      if (theta > kMaxTurn) ok = false;
+      if (d <= kLengthEps) return std::nullopt;
+      const double theta = std::acos(std::clamp(e.dot(to) / d, -1.0, 1.0));
+      if (theta > kMaxTurn) return std::nullopt;
       t = radius * std::tan(0.5 * theta);
     }
-    if (!ok || t <= kLengthEps) return false;  // straight ahead needs no arc; the lead-in copes
-    std::vector<Vec4> nodes{x0, x0 + t * e};
-    nodes.insert(nodes.end(), rest.begin(), rest.end());
-    std::vector<int> waypoint_nodes(waypoints.size());
-    for (std::size_t i = 0; i < waypoints.size(); ++i)
-      waypoint_nodes[i] = waypoint_rest[i] < 0 ? 0 : waypoint_rest[i] + 2;
+    return t;
+  };
+  for (int& i : waypoint_nodes) i += i > 0 ? 1 : 0;  // L goes in at index 1
+  // Radii from speed^2 / accel up: the arc's own limits (yaw, its 4-D shape) may need more.
+  for (const double factor : {1.05, 1.5, 2.5, 4.0}) {
+    const std::optional<double> t = leadDistance(factor * v * v / lim.accel);
+    // Straight ahead needs no arc (the lead-in copes), nor does a turn the arc cannot make.
+    if (!t || *t <= kLengthEps) return std::nullopt;
+    std::vector<Vec4> with_lead = nodes;
+    with_lead.insert(with_lead.begin() + 1, x0 + *t * e);
     bool feasible = false;
-    TrajectoryProfile prof = build(robot, model, nodes, v, waypoint_nodes, true, &feasible);
-    if (feasible) {
-      out = std::move(prof);
-      return true;
-    }
+    TrajectoryProfile prof = build(robot, model, with_lead, v, waypoint_nodes, true, &feasible);
+    if (feasible) return prof;
   }
-  return false;
+  return std::nullopt;
 }
 
 TrajectoryProfile TrajectoryProfile::fromWaypoints(const RobotParams& robot,
@@ -340,22 +345,11 @@ TrajectoryProfile TrajectoryProfile::fromWaypoints(const RobotParams& robot,
                                                    const std::vector<Pose>& waypoints) {
   if (waypoints.empty()) return brake(robot, model, start);
   const double rho = robot.max_speed_mps / robot.max_yaw_rate_radps;
-  {
-    TrajectoryProfile turned;
-    if (arcStart(robot, model, rho, start, waypoints, turned)) return turned;
-  }
+  if (std::optional<TrajectoryProfile> turned = arcStart(robot, model, rho, start, waypoints))
+    return std::move(*turned);
   double speed = 0.0;
   std::vector<Vec4> nodes = startNodes(robot, rho, start, &speed);
-  std::vector<int> waypoint_nodes(waypoints.size());
-  double yaw_prev = nodes.back()[3] / rho;
-  for (std::size_t i = 0; i < waypoints.size(); ++i) {
-    const double yaw = yaw_prev + wrapAngle(waypoints[i].yaw_rad - yaw_prev);
-    const Vec3& p = waypoints[i].position_m;
-    const Vec4 x(p.x(), p.y(), p.z(), rho * yaw);
-    if ((x - nodes.back()).norm() > kLengthEps) nodes.push_back(x);
-    waypoint_nodes[i] = static_cast<int>(nodes.size()) - 1;
-    yaw_prev = yaw;
-  }
+  const std::vector<int> waypoint_nodes = appendWaypoints(rho, waypoints, nodes);
   return build(robot, model, nodes, speed, waypoint_nodes);
 }
 
@@ -374,11 +368,8 @@ TrajectoryProfile TrajectoryProfile::yawScan(const RobotParams& robot,
 TrajectoryProfile TrajectoryProfile::brake(const RobotParams& robot, const MotionModelParams& model,
                                            const MotionState& start) {
   const double rho = robot.max_speed_mps / robot.max_yaw_rate_radps;
-  std::vector<Vec4> nodes;
-  nodes.emplace_back(start.position_m.x(), start.position_m.y(), start.position_m.z(),
-                     rho * start.yaw_rad);
-  const Vec4 vel(start.velocity_mps.x(), start.velocity_mps.y(), start.velocity_mps.z(),
-                 rho * start.yaw_rate_radps);
+  std::vector<Vec4> nodes{point4(rho, start)};
+  const Vec4 vel = velocity4(rho, start);
   double speed = vel.norm();
   if (speed > kSpeedEps) {
     const Vec4 e = vel / speed;

@@ -289,7 +289,7 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
   std::vector<std::optional<double>> sighting_since_s(walkers.size());
   std::vector<double> last_in_view_s(walkers.size(), -1.0);
   std::vector<int> walker_samples(walkers.size());
-  std::vector<bool> tracked_now(walkers.size());
+  std::vector<Aabb> walker_boxes(walkers.size());
   std::vector<int> confirmed_ids;  // ids of confirmed tracks already counted, sorted
 
   MapUpdate update;
@@ -298,6 +298,8 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
     // Evaluation only (simulator truth): how many sampled returns of the raw frame hit each walker.
     if (!walkers.empty()) {
       std::fill(walker_samples.begin(), walker_samples.end(), 0);
+      for (std::size_t w = 0; w < walkers.size(); ++w)
+        walker_boxes[w] = walkers[w].box().inflated(kSightingBoxMargin_m);
       const Isometry3 T_wc = camera.cameraToWorld(frame.body_pose);
       const int stride = std::max(1, camera.width() / kSightingSampleColumns);
       for (int v = stride / 2; v < camera.height(); v += stride) {
@@ -306,7 +308,7 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
           if (!(d > 0.0f) || !std::isfinite(d)) continue;
           const Vec3 p = T_wc * (static_cast<double>(d) * camera.pixelRay(u, v));
           for (std::size_t w = 0; w < walkers.size(); ++w) {
-            if (walkers[w].box().inflated(kSightingBoxMargin_m).contains(p)) ++walker_samples[w];
+            if (walker_boxes[w].contains(p)) ++walker_samples[w];
           }
         }
       }
@@ -333,26 +335,26 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
     for (std::size_t w = 0; w < walkers.size(); ++w) {
       const Aabb box = walkers[w].box();
       double best = std::numeric_limits<double>::infinity();
-      tracked_now[w] = false;
+      bool tracked_now = false;
       for (const TrackedObstacle& o : tracker.obstacles()) {
         const double d = distanceToBox(o.position_m, box);
         if (d <= kTrackMatchDistance_m && d < best) {
           best = d;
           last_tracked_s[w] = now;
           track_first_seen_s[w] = o.first_seen_s;
-          tracked_now[w] = true;
+          tracked_now = true;
         }
       }
       // Sightings: from the first frame the walker is in view untracked until a track matches.
       const bool in_view = walker_samples[w] >= kSightingMinSamples;
       if (in_view) last_in_view_s[w] = now;
-      if (sighting_since_s[w] && tracked_now[w]) {
+      if (sighting_since_s[w] && tracked_now) {
         ex.detection_delay_s.push_back(now - *sighting_since_s[w]);
         sighting_since_s[w].reset();
       } else if (sighting_since_s[w] && now - last_in_view_s[w] > kSightingEnd_s + kTimeEps) {
         ++ex.missed_sightings;
         sighting_since_s[w].reset();
-      } else if (!sighting_since_s[w] && in_view && !tracked_now[w]) {
+      } else if (!sighting_since_s[w] && in_view && !tracked_now) {
         sighting_since_s[w] = now;
       }
     }

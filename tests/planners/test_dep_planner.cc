@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "../planning/planning_maps.h"
+#include "../planning/scripted_obstacles.h"
 #include "dep/core/config_error.h"
 #include "dep/geometry/trajectory_time.h"
 #include "dep/map/esdf.h"
@@ -21,34 +22,18 @@
 namespace dep {
 namespace {
 
-// Obstacles that move exactly as scripted (constant velocity, fixed box). With growth_mps > 0
-// the predicted boxes grow in xy like the tracker's (uncertainty, capped at max_growth_m).
-class ScriptedObstacles final : public ObstaclePredictor {
- public:
-  std::vector<TrackedObstacle> list;
-  double growth_mps = 0.0;
-  double max_growth_m = 1.0;
-  [[nodiscard]] const std::vector<TrackedObstacle>& obstacles() const override { return list; }
-  [[nodiscard]] Aabb predictBox(const TrackedObstacle& o, double time_s) const override {
-    const double dt = std::max(0.0, time_s - o.stamp_s);
-    const Vec3 c = o.position_m + o.velocity_mps * dt;
-    const double g = std::min(growth_mps * dt, max_growth_m);
-    const Vec3 half = o.half_extent_m + Vec3(g, g, 0.0);
-    return {c - half, c + half};
-  }
-};
+using test::ScriptedObstacles;
+using test::walkerTrack;
 
 // Smallest gap between the robot box (half extents `half`) moving as `at` and the obstacle's box
 // moving exactly at its scripted velocity (no growth), over [0, horizon_s].
 double nominalGap(const TrackedObstacle& o, const Vec3& half, double horizon_s,
                   const std::function<Vec3(double)>& at) {
+  const ScriptedObstacles exact({o});
   double gap = 1e9;
   for (double t = 0.0; t <= horizon_s + 1e-9; t += 0.05) {
     const Vec3 p = at(t);
-    const Vec3 c = o.position_m + o.velocity_mps * t;
-    const Aabb box{c - o.half_extent_m, c + o.half_extent_m};
-    const Vec3 d = (box.min - (p + half)).cwiseMax((p - half) - box.max).cwiseMax(Vec3::Zero());
-    gap = std::min(gap, d.norm());
+    gap = std::min(gap, Aabb{p - half, p + half}.distance(exact.predictBox(o, t)));
   }
   return gap;
 }
@@ -66,16 +51,7 @@ struct World {
   explicit World(std::vector<Vec3> viewpoints, double radius_m = 3.0) {
     Rng boxes(3);
     truth = test::hallTruth(map, 6, boxes);
-    // Keep the viewpoints themselves clear of the random boxes.
-    const VoxelBlockRange& r = map.range();
-    for (std::int64_t k = 0; k < r.count(); ++k) {
-      const Vec3 c = map.lattice().center(r.fromLinear(k));
-      const VoxelIndex l = r.fromLinear(k) - r.min;
-      const bool wall = l.x() == 0 || l.y() == 0 || l.z() == 0 || l.x() == r.dims.x() - 1 ||
-                        l.y() == r.dims.y() - 1 || l.z() == r.dims.z() - 1;
-      for (const Vec3& v : viewpoints)
-        if (!wall && (c - v).norm() < 1.0) truth[static_cast<std::size_t>(k)] = 0;
-    }
+    test::clearAround(map, truth, viewpoints, 1.0);  // keep the viewpoints clear of the boxes
     test::revealAround(map, truth, viewpoints, radius_m);
     esdf = std::make_unique<Esdf>(map);
     esdf->recompute(map);
@@ -198,12 +174,17 @@ TEST(DepPlanner, CompleteWhenNothingIsUnknown) {
   EXPECT_EQ(r.status, PlanningStatus::kComplete) << r.message;
 }
 
-TEST(DepPlanner, TerminatesAfterIterationsWithoutNewNodes) {
-  World w({Vec3(3, 4, 1.2)});
+// Completion after 3 iterations without a new node; every node with any gain is a goal.
+DepParams terminatesAfterThree() {
   DepParams p = noRefine();
   p.termination_iterations = 3;
   p.min_goal_gain = 1.0;
-  DepPlanner planner(p);
+  return p;
+}
+
+TEST(DepPlanner, TerminatesAfterIterationsWithoutNewNodes) {
+  World w({Vec3(3, 4, 1.2)});
+  DepPlanner planner(terminatesAfterThree());
   planner.setup(w.context);
   // The map never changes: sampling saturates, and after 3 trajectories flown to their goals in
   // a row without a new node the planner declares completion (and not before). The robot plans
@@ -232,10 +213,7 @@ TEST(DepPlanner, TrajectoriesCutShortDoNotCountTowardsTermination) {
   // The same, but every trajectory is cut short (people in the way): the robot plans again from
   // where it started. That shows nothing about what is left, so it never completes this way.
   World w({Vec3(3, 4, 1.2)});
-  DepParams p = noRefine();
-  p.termination_iterations = 3;
-  p.min_goal_gain = 1.0;
-  DepPlanner planner(p);
+  DepPlanner planner(terminatesAfterThree());
   planner.setup(w.context);
   int without_new_nodes = 0;
   for (int i = 0; i < 30; ++i) {
@@ -268,18 +246,8 @@ TEST(DepPlanner, ReplanAvoidsPredictedObstacleWithoutSamplingOrEvaluating) {
   EXPECT_EQ(planner.roadmap().nodeCount(), nodes);
   EXPECT_EQ(planner.lastIteration().evaluated, 0);
   const Vec3 half = w.collision->halfExtent_m();
-  // Smallest gap between the robot box and the scripted obstacle over the horizon.
-  const auto minGap = [&](const std::function<Vec3(double)>& at) {
-    double gap = 1e9;
-    for (double t = 0.0; t <= planner.params().threat.horizon_s + 1e-9; t += 0.1) {
-      const Vec3 p = at(t);
-      const Aabb box = w.obstacles.predictBox(o, t);
-      const Vec3 d = (box.min - (p + half)).cwiseMax((p - half) - box.max).cwiseMax(Vec3::Zero());
-      gap = std::min(gap, d.norm());
-    }
-    return gap;
-  };
-  const double hover_gap = minGap([](double) { return Vec3(3, 4, 1.2); });
+  const double horizon = planner.params().threat.horizon_s;
+  const double hover_gap = nominalGap(o, half, horizon, [](double) { return Vec3(3, 4, 1.2); });
   ASSERT_LT(hover_gap, 0.3) << "the scripted person must threaten a hovering robot";
   ASSERT_EQ(r.status, PlanningStatus::kTrajectory) << r.message;
   const std::vector<Pose> rest(r.trajectory.waypoints.begin() + 1, r.trajectory.waypoints.end());
@@ -288,7 +256,7 @@ TEST(DepPlanner, ReplanAvoidsPredictedObstacleWithoutSamplingOrEvaluating) {
   const auto at = [&](double t) { return prof.sample(t).position_m; };
   if (r.message.find("evading") != std::string::npos) {
     // Best effort: the escape keeps a clearly larger gap than staying put.
-    EXPECT_GE(minGap(at), hover_gap);
+    EXPECT_GE(nominalGap(o, half, horizon, at), hover_gap);
   } else {
     const Threat th = findThreat(w.obstacles, at, 0.0, half, planner.params().threat);
     EXPECT_FALSE(th.threatened) << "at t=" << th.time_s;
@@ -306,12 +274,7 @@ TEST(DepPlanner, EvadeStepsOutOfAFastWalkersLane) {
   DepPlanner planner(noRefine());
   planner.setup(w.context);
   ASSERT_EQ(planner.plan(requestAt(start), {}).status, PlanningStatus::kTrajectory);
-  TrackedObstacle o;
-  o.id = 1;
-  o.position_m = Vec3(8.5, 4.0, 0.9);
-  o.velocity_mps = Vec3(-0.9, 0.0, 0.0);
-  o.half_extent_m = Vec3(0.25, 0.25, 0.9);
-  o.confirmed = true;
+  const TrackedObstacle o = walkerTrack(1, Vec3(8.5, 4.0, 0.9), Vec3(-0.9, 0.0, 0.0));
   w.obstacles.list = {o};
   const Vec3 half = w.collision->halfExtent_m();
   const double horizon = planner.params().threat.horizon_s;
@@ -377,13 +340,7 @@ TEST(DepPlanner, PeopleExposurePricesTheLayerAndTheRoute) {
   planner.setup(w.context);
   const Vec3 low(3, 4, 1.0), high(3, 4, 2.5), low_far(3, 6.5, 1.0);
   EXPECT_EQ(planner.exposureCost(low), 1.0) << "no person seen yet";
-  TrackedObstacle o;
-  o.id = 1;
-  o.position_m = Vec3(3.3, 4.0, 0.9);
-  o.velocity_mps = Vec3(0.0, 0.0, 0.0);
-  o.half_extent_m = Vec3(0.25, 0.25, 0.9);
-  o.confirmed = true;
-  w.obstacles.list = {o};
+  w.obstacles.list = {walkerTrack(1, Vec3(3.3, 4.0, 0.9), Vec3::Zero())};
   planner.mapUpdated(MapUpdate{});
   EXPECT_TRUE(planner.peopleSeen());
   // The hall's floor is at z = 0.2 (one wall voxel): a box bottom at 2.25 m clears 1.8 + 0.15.

@@ -24,14 +24,7 @@ struct Fixture {
   Fixture() {
     Rng boxes(9);
     std::vector<char> truth = test::hallTruth(map, 4, boxes);
-    const VoxelBlockRange& r = map.range();
-    for (std::int64_t k = 0; k < r.count(); ++k) {
-      const VoxelIndex l = r.fromLinear(k) - r.min;
-      const bool wall = l.x() == 0 || l.y() == 0 || l.z() == 0 || l.x() == r.dims.x() - 1 ||
-                        l.y() == r.dims.y() - 1 || l.z() == r.dims.z() - 1;
-      if (!wall && (map.lattice().center(r.fromLinear(k)) - start()).norm() < 1.2)
-        truth[static_cast<std::size_t>(k)] = 0;
-    }
+    test::clearAround(map, truth, {start()}, 1.2);
     test::revealAround(map, truth, {start()}, 3.0);
     esdf = std::make_unique<Esdf>(map);
     esdf->recompute(map);

@@ -1,5 +1,5 @@
 #pragma once
-// Map builders shared by the planning tests and bench_planning: random voxel states, and a
+// Map builders shared by the planning tests and benchmarks: random voxel states, and a
 // partially explored "hall" (walls, pillars and boxes, known within a few metres of some
 // viewpoints, unknown elsewhere).
 
@@ -49,6 +49,23 @@ inline std::vector<char> hallTruth(const OccupancyMap& map, int n_boxes, Rng& rn
     occ[static_cast<std::size_t>(k)] = o ? 1 : 0;
   }
   return occ;
+}
+
+// Clears `truth` (a hallTruth) within `radius_m` of each viewpoint except the outer walls, so the
+// robot has room to stand there.
+inline void clearAround(const OccupancyMap& map, std::vector<char>& truth,
+                        const std::vector<Vec3>& viewpoints, double radius_m) {
+  const VoxelBlockRange& r = map.range();
+  for (std::int64_t k = 0; k < r.count(); ++k) {
+    const VoxelIndex l = r.fromLinear(k) - r.min;
+    const bool wall = l.x() == 0 || l.y() == 0 || l.z() == 0 || l.x() == r.dims.x() - 1 ||
+                      l.y() == r.dims.y() - 1 || l.z() == r.dims.z() - 1;
+    if (wall) continue;
+    const Vec3 c = map.lattice().center(r.fromLinear(k));
+    for (const Vec3& v : viewpoints) {
+      if ((c - v).norm() < radius_m) truth[static_cast<std::size_t>(k)] = 0;
+    }
+  }
 }
 
 // Reveals the truth within `radius_m` of each viewpoint (no occlusion: a cheap stand-in for

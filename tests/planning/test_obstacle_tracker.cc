@@ -18,6 +18,7 @@
 #include "dep/planning/obstacle_tracker.h"
 #include "dep/sim/ray_scene.h"
 #include "dep/sim/simulator.h"
+#include "scripted_obstacles.h"
 
 namespace dep {
 namespace {
@@ -698,40 +699,15 @@ TEST(ObstacleTracker, PredictBoxMovesAndGrowsUpToTheCap) {
   EXPECT_TRUE(much_later.size().isApprox(Vec3(2.5, 2.5, 1.8)));
 }
 
-// Obstacles that move exactly as scripted, with no growth (so answers are analytic).
-class ScriptedPredictor final : public ObstaclePredictor {
- public:
-  explicit ScriptedPredictor(std::vector<TrackedObstacle> obstacles)
-      : obstacles_(std::move(obstacles)) {}
-  [[nodiscard]] const std::vector<TrackedObstacle>& obstacles() const override {
-    return obstacles_;
-  }
-  [[nodiscard]] Aabb predictBox(const TrackedObstacle& o, double time_s) const override {
-    const Vec3 c = o.position_m + o.velocity_mps * std::max(0.0, time_s - o.stamp_s);
-    return {c - o.half_extent_m, c + o.half_extent_m};
-  }
-
- private:
-  std::vector<TrackedObstacle> obstacles_;
-};
-
-TrackedObstacle scripted(int id, const Vec3& p, const Vec3& v, double stamp_s = 0.0) {
-  TrackedObstacle o;
-  o.id = id;
-  o.position_m = p;
-  o.velocity_mps = v;
-  o.half_extent_m = Vec3(0.25, 0.25, 0.9);
-  o.stamp_s = stamp_s;
-  o.confirmed = true;
-  return o;
-}
+using test::ScriptedObstacles;
+using test::walkerTrack;
 
 const Vec3 kRobotHalf(0.2, 0.2, 0.15);
 
 TEST(Threat, FirstOverlapOfHeadOnMotionIsFoundAtTheNextSample) {
   // Obstacle at x = 5 walking -x at 1 m/s; robot from x = 0 flying +x at 0.5 m/s, same y and z.
   // Gap closes when 4.75 - t = 0.5 t + 0.2 + 0.3 (margin): t = 4.25 / 1.5 = 2.8333 s.
-  const ScriptedPredictor pred({scripted(7, Vec3(5, 0, 1), Vec3(-1, 0, 0))});
+  const ScriptedObstacles pred({walkerTrack(7, Vec3(5, 0, 1), Vec3(-1, 0, 0))});
   const auto robot = [](double t) { return Vec3(0.5 * t, 0, 1); };
   ThreatParams p;  // horizon 4 s, step 0.1 s, margin 0.3 m
   const Threat th = findThreat(pred, robot, 0.0, kRobotHalf, p);
@@ -763,8 +739,8 @@ TEST(Threat, FirstOverlapOfHeadOnMotionIsFoundAtTheNextSample) {
 TEST(Threat, EarliestOfSeveralObstaclesAndTimesRelativeToTheStamps) {
   // Obstacle 3 is already in the robot's path (conflict at now); obstacle 1 only later. The
   // prediction uses each obstacle's own stamp: obstacle 2 was seen 1 s ago at x = 4, walking -x.
-  const ScriptedPredictor pred({scripted(1, Vec3(3, 3, 1), Vec3(0, -1, 0), 10.0),
-                                scripted(2, Vec3(4, -3, 1), Vec3(0, 0, 0), 9.0)});
+  const ScriptedObstacles pred({walkerTrack(1, Vec3(3, 3, 1), Vec3(0, -1, 0), 10.0),
+                                walkerTrack(2, Vec3(4, -3, 1), Vec3(0, 0, 0), 9.0)});
   const auto robot = [](double) -> Vec3 { return Vec3(3, 0, 1); };  // hovering
   ThreatParams p;
   const Threat th = findThreat(pred, robot, 10.0, kRobotHalf, p);
@@ -772,10 +748,10 @@ TEST(Threat, EarliestOfSeveralObstaclesAndTimesRelativeToTheStamps) {
   ASSERT_TRUE(th.threatened);
   EXPECT_EQ(th.obstacle_id, 1);
   EXPECT_NEAR(th.time_s, 12.3, 1e-9);
-  const ScriptedPredictor none({});
+  const ScriptedObstacles none;
   EXPECT_FALSE(findThreat(none, robot, 10.0, kRobotHalf, p).threatened);
-  const ScriptedPredictor here({scripted(5, Vec3(3.5, 0.2, 1), Vec3(0, 0, 0), 10.0),
-                                scripted(4, Vec3(3, 0.1, 1), Vec3(0, 0, 0), 10.0)});
+  const ScriptedObstacles here({walkerTrack(5, Vec3(3.5, 0.2, 1), Vec3(0, 0, 0), 10.0),
+                                walkerTrack(4, Vec3(3, 0.1, 1), Vec3(0, 0, 0), 10.0)});
   const Threat at_once = findThreat(here, robot, 10.0, kRobotHalf, p);
   EXPECT_NEAR(at_once.time_s, 10.0, 1e-12);
   EXPECT_EQ(at_once.obstacle_id, 5);  // ties go to the predictor's order
@@ -783,7 +759,7 @@ TEST(Threat, EarliestOfSeveralObstaclesAndTimesRelativeToTheStamps) {
 
 TEST(Threat, SegmentsAreCheckedAtTheirOwnTimesWithinTheHorizon) {
   // Obstacle standing at (2, 0); robot box + margin reaches it when |x - 2| <= 0.75.
-  const ScriptedPredictor pred({scripted(1, Vec3(2, 0, 1), Vec3(0, 0, 0))});
+  const ScriptedObstacles pred({walkerTrack(1, Vec3(2, 0, 1), Vec3(0, 0, 0))});
   ThreatParams p;
   const Vec3 a(0, 0, 1), b(4, 0, 1);
   EXPECT_TRUE(segmentThreatened(pred, a, b, 0.0, 2.0, 0.0, kRobotHalf, p));
@@ -792,7 +768,7 @@ TEST(Threat, SegmentsAreCheckedAtTheirOwnTimesWithinTheHorizon) {
       segmentThreatened(pred, Vec3(0, 1.0, 1), Vec3(4, 1.0, 1), 0.0, 2.0, 0.0, kRobotHalf, p));
   // A walker crossing the segment's line: at x = 2 at time 1 s (y from -2 at 0.8 m/s would be
   // at y = 0 at 2.5 s). The robot passes x = 2 at 1 s, when the walker is at y = -1.2: clear.
-  const ScriptedPredictor crossing({scripted(1, Vec3(2, -2, 1), Vec3(0, 0.8, 0))});
+  const ScriptedObstacles crossing({walkerTrack(1, Vec3(2, -2, 1), Vec3(0, 0.8, 0))});
   EXPECT_FALSE(segmentThreatened(crossing, a, b, 0.0, 2.0, 0.0, kRobotHalf, p));
   // Flown later (t 1.5..3.5 s, at x = 2 at 2.5 s) it meets the walker.
   EXPECT_TRUE(segmentThreatened(crossing, a, b, 1.5, 3.5, 0.0, kRobotHalf, p));
@@ -815,10 +791,10 @@ TEST(Threat, SegmentSamplingAgreesWithDenseSampling) {
   for (int trial = 0; trial < 300; ++trial) {
     std::vector<TrackedObstacle> obs;
     for (int i = 0; i < 3; ++i) {
-      obs.push_back(scripted(i, Vec3(rng.uniform(-3, 3), rng.uniform(-3, 3), 1),
-                             Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), 0)));
+      obs.push_back(walkerTrack(i, Vec3(rng.uniform(-3, 3), rng.uniform(-3, 3), 1),
+                                Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), 0)));
     }
-    const ScriptedPredictor pred(obs);
+    const ScriptedObstacles pred(obs);
     const Vec3 a(rng.uniform(-3, 3), rng.uniform(-3, 3), 1),
         b(rng.uniform(-3, 3), rng.uniform(-3, 3), 1);
     const double t_a = rng.uniform(0, 2), t_b = t_a + rng.uniform(0.5, 4);

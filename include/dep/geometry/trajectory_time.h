@@ -30,6 +30,7 @@
 /// continuous either way. (With the lead-in alone, a vehicle commanded again every frame would
 /// never leave its current direction.)
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -118,10 +119,11 @@ class TrajectoryProfile {
                                  const std::vector<Vec4>& nodes, double start_speed,
                                  const std::vector<int>& waypoint_nodes, bool arc_start = false,
                                  bool* feasible = nullptr);
-  // The turn-at-once start for a moving `start` (see the file comment); false if it does not fit.
-  static bool arcStart(const RobotParams& robot, const MotionModelParams& model, double rho,
-                       const MotionState& start, const std::vector<Pose>& waypoints,
-                       TrajectoryProfile& out);
+  // The turn-at-once start for a moving `start` (see the file comment); none if it does not fit.
+  static std::optional<TrajectoryProfile> arcStart(const RobotParams& robot,
+                                                   const MotionModelParams& model, double rho,
+                                                   const MotionState& start,
+                                                   const std::vector<Pose>& waypoints);
   MotionState evaluate(const Phase& ph, double tau) const;
 
   double rho_ = 1.0;  // metres of 4-D length per radian of yaw

@@ -658,9 +658,9 @@ bool DepPlanner::threatened(const std::vector<Pose>& waypoints,
                             const PlanningRequest& request) const {
   const Vec3 start = request.current.position_m;
   const TrajectoryProfile profile = flownProfile(waypoints, request);
-  // The vehicle flies the blended profile, not the polyline: in flight it first runs on along
-  // its current direction (the lead-in), which no segment check covered. Sample it (at most
-  // 5 cm apart) against the bare robot box, skipping the robot's own surroundings if the robot
+  // The vehicle flies the blended profile, not the polyline: in flight it first turns from its
+  // current direction onto the path, which no segment check covered. Sample it (at most 5 cm
+  // apart) against the bare robot box, skipping the robot's own surroundings if the robot
   // itself does not fit there (its voxels may not be known free yet).
   const bool start_free = tight_->isFree(start);
   const double dt = 0.05 / context_.robot.max_speed_mps;
@@ -991,9 +991,9 @@ DepPlanner::EscapeScore DepPlanner::escapeScore(const std::vector<Pose>& waypoin
 PlanningResult DepPlanner::evade(const PlanningRequest& request, const ShortestPathTree&) {
   // No goal is safe. Best effort, because hovering in a person's way is the worst answer: fly to
   // the nearby node or the short straight hop that keeps out of the obstacles' way best (see
-  // escapeScore): the least penalty, then the most clearance. It must beat staying put, by any
-  // penalty or else by 0.1 m s of clearance. Paths are searched on the static map here: the
-  // dynamic edge filter would also cut off the ways out.
+  // escapeScore): the least penalty, then the most clearance. It must beat staying put by
+  // 0.01 m^2 s of penalty, or else by 0.1 m s of clearance. Paths are searched on the static map
+  // here: the dynamic edge filter would also cut off the ways out.
   PlanningResult r;
   r.status = PlanningStatus::kNoSafePath;
   r.message = "no path keeps clear of the moving obstacles better than hovering";
