@@ -42,6 +42,7 @@ void ThreatParams::validate(const std::string& prefix) const {
                                               std::to_string(horizon_s / step_s));
   }
   requireInRange(margin_m, 0.0, 10.0, prefix + ".margin_m");
+  requireInRange(vertical_margin_m, 0.0, 10.0, prefix + ".vertical_margin_m");
 }
 
 Threat findThreat(const ObstaclePredictor& predictor,
@@ -49,7 +50,7 @@ Threat findThreat(const ObstaclePredictor& predictor,
                   const Vec3& robot_half_extent_m, const ThreatParams& params) {
   Threat threat;
   if (predictor.obstacles().empty()) return threat;
-  const Vec3 half = robot_half_extent_m.array() + params.margin_m;
+  const Vec3 half = robot_half_extent_m + params.marginVector();
   const long n = wholeSteps(params.horizon_s, params.step_s);
   // Samples k * step for k = 0..n, then the horizon's end if the steps fall short of it.
   const bool extra_end = static_cast<double>(n) * params.step_s < params.horizon_s - 1e-9;
@@ -71,7 +72,7 @@ bool segmentThreatened(const ObstaclePredictor& predictor, const Vec3& a, const 
                        double t_b, double now_s, const Vec3& robot_half_extent_m,
                        const ThreatParams& params) {
   if (predictor.obstacles().empty()) return false;
-  const Vec3 half = robot_half_extent_m.array() + params.margin_m;
+  const Vec3 half = robot_half_extent_m + params.marginVector();
   const double end_s = now_s + params.horizon_s;
   const double duration = t_b - t_a;
   if (!(duration > 0.0)) {

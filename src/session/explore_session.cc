@@ -72,6 +72,7 @@ void visitSessionParams(P& p, F&& f) {
   f("threat.horizon_s", p.threat.horizon_s);
   f("threat.step_s", p.threat.step_s);
   f("threat.margin_m", p.threat.margin_m);
+  f("threat.vertical_margin_m", p.threat.vertical_margin_m);
   forEachTrackerField(p.tracker, [&f](const char* name, auto& value) {
     const std::string key = std::string("tracker.") + name;
     f(key.c_str(), value);

@@ -343,13 +343,35 @@ TEST(DepPlanner, PeopleExposurePricesTheLayerAndTheRoute) {
   w.obstacles.list = {walkerTrack(1, Vec3(3.3, 4.0, 0.9), Vec3::Zero())};
   planner.mapUpdated(MapUpdate{});
   EXPECT_TRUE(planner.peopleSeen());
-  // The hall's floor is at z = 0.2 (one wall voxel): a box bottom at 2.25 m clears 1.8 + 0.15.
+  // The hall's floor is at z = 0.2 (one wall voxel): a box bottom at 2.25 m clears 1.8 + 0.25.
   EXPECT_EQ(planner.exposureCost(high), 1.0);
   EXPECT_EQ(planner.exposureCost(low), p.people.trace_cost);
   EXPECT_EQ(planner.exposureCost(low_far), p.people.layer_cost);
   w.obstacles.list.clear();
   planner.mapUpdated(MapUpdate{});
   EXPECT_EQ(planner.exposureCost(low), p.people.trace_cost) << "the trace is remembered";
+}
+
+TEST(DepPlanner, EscapeScoreCountsLanesSidewaysAndOverHeads) {
+  // Oracle values from the definition (docs/dep-planner.md): a person 1 m from a hovering robot
+  // and walking at it puts the robot in its lane (penalty > 0); 2.5 m up, the robot box's bottom
+  // (2.25 m) is 0.45 m over the 1.8 m box top, beyond vertical margin + gap (0.2 m): no penalty
+  // (sideways the zone is 0.6 m wide, so one margin for every axis would charge it). Beside the
+  // lane, 3 m away, nothing either.
+  const Vec3 in_lane(3, 4, 1.2), over(3, 4, 2.5), aside(6, 4, 1.2);
+  World w({in_lane, over, aside});
+  DepPlanner planner(noRefine());
+  planner.setup(w.context);
+  const auto hover = [&](const Vec3& at) {
+    return planner.escapeScore({Pose{at, 0.0}}, requestAt(at));
+  };
+  w.obstacles.list = {walkerTrack(1, Vec3(3, 5, 0.9), Vec3(0, -0.5, 0))};
+  EXPECT_GT(hover(in_lane).penalty, 0.1);
+  ASSERT_TRUE(std::isfinite(hover(over).penalty)) << "the test point must be free";
+  EXPECT_EQ(hover(over).penalty, 0.0);
+  EXPECT_EQ(hover(aside).penalty, 0.0);
+  // The clearance ranks options out of the lanes: more room, more clearance.
+  EXPECT_GT(hover(aside).clearance, hover(in_lane).clearance);
 }
 
 TEST(DepPlanner, ParamsRoundTripAndErrorsNameTheField) {

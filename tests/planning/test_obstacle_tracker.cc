@@ -782,6 +782,31 @@ TEST(Threat, SegmentsAreCheckedAtTheirOwnTimesWithinTheHorizon) {
   EXPECT_FALSE(segmentThreatened(pred, Vec3(5, 0, 1), Vec3(5, 0, 1), 1.0, 1.0, 0.0, kRobotHalf, p));
 }
 
+TEST(Threat, OverHeadsTheVerticalMarginApplies) {
+  // A walker 1.8 m tall (box z 0.1..1.9, centre z 1) walks under the robot's line. Sideways the
+  // margin is 0.3 m, above only vertical_margin_m (0.1): a robot box whose bottom is 0.15 m over
+  // the head passes, one 0.05 m over it does not; with both margins at 0.3 neither passes.
+  const ScriptedObstacles pred({walkerTrack(1, Vec3(2, 0, 1), Vec3(0, 0.5, 0))});
+  ThreatParams p;
+  const double high = 1.9 + 0.15 + kRobotHalf.z();
+  const double low = 1.9 + 0.05 + kRobotHalf.z();
+  EXPECT_FALSE(
+      segmentThreatened(pred, Vec3(0, 0, high), Vec3(4, 0, high), 0.0, 2.0, 0.0, kRobotHalf, p));
+  EXPECT_TRUE(
+      segmentThreatened(pred, Vec3(0, 0, low), Vec3(4, 0, low), 0.0, 2.0, 0.0, kRobotHalf, p));
+  const auto hover_high = [&](double) { return Vec3(2, 0, high); };
+  EXPECT_FALSE(findThreat(pred, hover_high, 0.0, kRobotHalf, p).threatened);
+  // Sideways the full margin still holds: 0.25 + 0.2 + 0.3 = 0.75 m from a standing walker.
+  const ScriptedObstacles standing({walkerTrack(2, Vec3(2, 0, 1), Vec3(0, 0, 0))});
+  const auto at = [](double y) { return [y](double) { return Vec3(2, y, 1.0); }; };
+  EXPECT_TRUE(findThreat(standing, at(0.7), 0.0, kRobotHalf, p).threatened);
+  EXPECT_FALSE(findThreat(standing, at(0.8), 0.0, kRobotHalf, p).threatened);
+  p.vertical_margin_m = 0.3;
+  EXPECT_TRUE(findThreat(pred, hover_high, 0.0, kRobotHalf, p).threatened);
+  p.vertical_margin_m = -0.1;
+  EXPECT_THROW(p.validate(), ConfigError);
+}
+
 TEST(Threat, SegmentSamplingAgreesWithDenseSampling) {
   // Oracle: the segment sampled every millisecond within the horizon, against obstacles moving in
   // random directions. The check at step 0.02 s must find every conflict that persists with the

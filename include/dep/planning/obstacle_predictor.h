@@ -40,8 +40,14 @@ class ObstaclePredictor {
 struct ThreatParams {
   double horizon_s = 4.0;  ///< how far ahead the trajectory is checked [s], default 4
   double step_s = 0.1;     ///< sampling period along the trajectory [s], default 0.1
-  /// Extra clearance between the robot box and a predicted obstacle box [m], default 0.3.
+  /// Extra clearance between the robot box and a predicted obstacle box, sideways [m],
+  /// default 0.3 (a walker's heading and speed are uncertain).
   double margin_m = 0.3;
+  /// ... and above or below it [m], default 0.1: people do not jump, and the tracker already
+  /// pads a seen head by its top margin, so a robot may fly over heads where the space allows.
+  double vertical_margin_m = 0.1;
+  /// The margins as half-extent growth (margin_m, margin_m, vertical_margin_m).
+  [[nodiscard]] Vec3 marginVector() const { return {margin_m, margin_m, vertical_margin_m}; }
   /// Throws ConfigError naming the field (prefixed by `prefix`).
   void validate(const std::string& prefix = "threat") const;
 };
@@ -56,16 +62,17 @@ struct Threat {
 
 /// Checks the robot's future positions `robot_at(t)` for t in [now_s, now_s + horizon_s] (every
 /// step_s, both ends included) against every obstacle's predictBox(o, t): a conflict is a robot
-/// box (half extents `robot_half_extent_m` + margin_m) that overlaps a predicted box. Returns
+/// box (half extents `robot_half_extent_m` + marginVector()) that overlaps a predicted box. Returns
 /// the earliest conflict. O(samples x obstacles).
 [[nodiscard]] Threat findThreat(const ObstaclePredictor& predictor,
                                 const std::function<Vec3(double time_s)>& robot_at, double now_s,
                                 const Vec3& robot_half_extent_m, const ThreatParams& params);
 
-/// True if the robot box (half extents `robot_half_extent_m` + margin_m) moving along the segment
-/// [a, b] from time t_a to t_b (straight line, constant speed) overlaps any predicted obstacle box
-/// at the matching time; sampled every params.step_s and at both ends. For graph-search edge
-/// filters. Times beyond now_s + horizon_s are not checked (the prediction is not trusted there).
+/// True if the robot box (half extents `robot_half_extent_m` + marginVector()) moving along the
+/// segment [a, b] from time t_a to t_b (straight line, constant speed) overlaps any predicted
+/// obstacle box at the matching time; sampled every params.step_s and at both ends. For
+/// graph-search edge filters. Times beyond now_s + horizon_s are not checked (the prediction is not
+/// trusted there).
 [[nodiscard]] bool segmentThreatened(const ObstaclePredictor& predictor, const Vec3& a,
                                      const Vec3& b, double t_a, double t_b, double now_s,
                                      const Vec3& robot_half_extent_m, const ThreatParams& params);

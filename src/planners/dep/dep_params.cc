@@ -61,8 +61,10 @@ void visit(DepParams& p, const FieldVisitor& v) {
   v.real("threat.horizon_s", p.threat.horizon_s);
   v.real("threat.step_s", p.threat.step_s);
   v.real("threat.margin_m", p.threat.margin_m);
+  v.real("threat.vertical_margin_m", p.threat.vertical_margin_m);
   v.real("evade_radius_m", p.evade_radius_m);
   v.real("evade.safe_gap_m", p.evade.safe_gap_m);
+  v.real("evade.vertical_gap_m", p.evade.vertical_gap_m);
   v.real("evade.speed_spread", p.evade.speed_spread);
   v.real("evade.top_speed_mps", p.evade.top_speed_mps);
   v.flag("people.enabled", p.people.enabled);
@@ -146,6 +148,9 @@ void DepParams::validate(const std::string& prefix) const {
 
 void EvadeParams::validate(const std::string& prefix) const {
   requireInRange(safe_gap_m, 0.0, 10.0, prefix + ".safe_gap_m");
+  requireInRange(vertical_gap_m, 0.0, 10.0, prefix + ".vertical_gap_m");
+  if (!(vertical_gap_m > 0.0))  // it scales the vertical depth (DepPlanner::escapeScore)
+    throw ConfigError(prefix + ".vertical_gap_m", "must be > 0, got " + text(vertical_gap_m));
   requireInRange(speed_spread, 0.0, 1.0, prefix + ".speed_spread");
   requireInRange(top_speed_mps, 0.0, 10.0, prefix + ".top_speed_mps");
 }

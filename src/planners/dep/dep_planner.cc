@@ -27,6 +27,13 @@ double pointSegmentDistance(const Vec3& p, const Vec3& a, const Vec3& b) {
   return (a + t * ab - p).norm();
 }
 
+// Per-axis gaps between two boxes: x and y are 0 where the boxes overlap along them; z is signed
+// (minus the overlap), so the vertical way out of a zone grows with how far the boxes overlap.
+Vec3 separation(const Aabb& a, const Aabb& b) {
+  const auto gap = [&](int k) { return std::max(a.min[k] - b.max[k], b.min[k] - a.max[k]); };
+  return {std::max(0.0, gap(0)), std::max(0.0, gap(1)), gap(2)};
+}
+
 }  // namespace
 
 DepPlanner::DepPlanner(const DepParams& params) : params_(params) { params_.validate("dep"); }
@@ -940,8 +947,9 @@ DepPlanner::EscapeScore DepPlanner::escapeScore(const std::vector<Pose>& waypoin
   const Vec3 start = request.current.position_m;
   const TrajectoryProfile profile = flownProfile(waypoints, request);
   const Vec3 bare = context_.collision->halfExtent_m();
-  const Vec3 half = bare + Vec3::Constant(params_.threat.margin_m);
+  const Vec3 half = bare + params_.threat.marginVector();
   const double safe = params_.threat.margin_m + params_.evade.safe_gap_m;
+  const double safe_above = params_.threat.vertical_margin_m + params_.evade.vertical_gap_m;
   const double now = request.time_s;
   const double dt = params_.threat.step_s;
   const bool start_free = tight_->isFree(start);
@@ -959,7 +967,7 @@ DepPlanner::EscapeScore DepPlanner::escapeScore(const std::vector<Pose>& waypoin
     const Aabb robot{p - half, p + half};
     const Aabb body{p - bare, p + bare};
     double gap_now = 1.0;
-    double lane_gap = kInf;
+    double depth = 0.0;
     for (const TrackedObstacle& o : context_.obstacles->obstacles()) {
       gap_now = std::min(gap_now, robot.distance(context_.obstacles->predictBox(o, now + t)));
       const double tau = std::max(0.0, now + t - o.stamp_s);
@@ -977,11 +985,14 @@ DepPlanner::EscapeScore DepPlanner::escapeScore(const std::vector<Pose>& waypoin
       for (int k = 0; k < n; ++k) {
         const double along = n == 1 ? lo : lo + (hi - lo) * k / (n - 1);
         const Vec3 c = o.position_m + heading * along;
-        lane_gap =
-            std::min(lane_gap, body.distance(Aabb{c - o.half_extent_m, c + o.half_extent_m}));
+        const Vec3 sep = separation(body, Aabb{c - o.half_extent_m, c + o.half_extent_m});
+        // Out of the zone sideways or over (under) it: the shallower way out counts. The vertical
+        // depth is scaled to the sideways zone so that touching counts the same both ways.
+        depth = std::max(depth, std::min(safe - std::hypot(sep.x(), sep.y()),
+                                         (safe_above - sep.z()) * safe / safe_above));
       }
     }
-    const double depth = std::max(0.0, safe - lane_gap);
+    depth = std::max(0.0, depth);
     score.penalty += depth * depth * dt;
     score.clearance += gap_now * dt;
   }

@@ -19,13 +19,17 @@ namespace dep {
 /// and doing so near where people have been seen walking costs `trace_cost` per metre. Paths then
 /// go over heads where the space allows and cross walking routes where they are short.
 struct PeopleParams {
-  bool enabled = false;  ///< default off (no measured gain yet, docs/dep-planner.md)
+  bool enabled = true;  ///< default on (docs/dep-planner.md has the measurements)
   /// Tallest person expected above the floor [m], default 1.8 (the tracker's boxes are lower
   /// bounds: people are often only partly in view).
   double height_m = 1.8;
-  double clearance_m = 0.15;  ///< gap between the robot box and a head [m], default 0.15
-  double layer_cost = 2.0;    ///< cost per metre in the people layer, default 2 (>= 1)
-  double trace_cost = 8.0;    ///< cost per metre in the layer near a trace, default 8 (>= layer)
+  /// Gap between the robot box and a head [m], default 0.25: the tracker pads a seen head by
+  /// 0.1 and the threat check keeps threat.vertical_margin_m (0.1) above that.
+  double clearance_m = 0.25;
+  double layer_cost = 2.0;  ///< cost per metre in the people layer, default 2 (>= 1)
+  /// Cost per metre in the layer near a trace, default 30 (>= layer_cost): high enough that paths
+  /// cross a walking route the short way instead of following it.
+  double trace_cost = 30.0;
   /// Horizontal distance from a seen person's centre within which the robot's centre is "near the
   /// trace" [m], default 0.9 (half a body 0.25 + half the robot 0.25 + 0.4).
   double trace_radius_m = 0.9;
@@ -42,6 +46,8 @@ struct EvadeParams {
   /// An escape keeps this far beyond threat.margin_m out of the obstacles' lanes where it can
   /// [m], default 0.3.
   double safe_gap_m = 0.3;
+  /// ... and this far beyond threat.vertical_margin_m over or under them [m], default 0.1.
+  double vertical_gap_m = 0.1;
   /// A track may move up to this fraction slower or faster than its speed estimate, default 0.5.
   double speed_spread = 0.5;
   /// ... and a moving track may walk at least this fast [m/s], default 1.0 (a brisk walk; young
@@ -49,7 +55,7 @@ struct EvadeParams {
   double top_speed_mps = 1.0;
 
   /// Throws ConfigError naming the field (prefixed by `prefix`): safe_gap_m in [0, 10],
-  /// speed_spread in [0, 1], top_speed_mps in [0, 10].
+  /// vertical_gap_m in (0, 10], speed_spread in [0, 1], top_speed_mps in [0, 10].
   void validate(const std::string& prefix) const;
 };
 

@@ -76,6 +76,17 @@ class DepPlanner final : public ExplorationPlanner {
   /// where people were seen.
   [[nodiscard]] double exposureCost(const Vec3& p) const;
 
+  /// How an escape is judged (docs/dep-planner.md, "Replanning around moving obstacles").
+  struct EscapeScore {
+    double penalty = 0.0;    ///< lane exposure [m^2 s], lower is better
+    double clearance = 0.0;  ///< gap to the grown predicted boxes [m s], higher is better
+  };
+  /// The score of flying `waypoints` (the first is the current pose) from the request's state,
+  /// over the threat horizon, against the predictor's tracks. Both fields
+  /// are infinite (penalty +, clearance -) if the flown profile leaves free space.
+  [[nodiscard]] EscapeScore escapeScore(const std::vector<Pose>& waypoints,
+                                        const PlanningRequest& request) const;
+
  private:
   // kFree: free with the context's (margin-inflated) box; kTight: free only with the bare robot
   // box (e.g. through a narrow door), used when nothing worth exploring is reachable otherwise.
@@ -116,12 +127,6 @@ class DepPlanner final : public ExplorationPlanner {
                                 const PlanningRequest& request) const;
   [[nodiscard]] TrajectoryProfile flownProfile(const std::vector<Pose>& waypoints,
                                                const PlanningRequest& request) const;
-  struct EscapeScore {
-    double penalty = 0.0;    // [m^2 s], lower is better
-    double clearance = 0.0;  // [m s], higher is better
-  };
-  [[nodiscard]] EscapeScore escapeScore(const std::vector<Pose>& waypoints,
-                                        const PlanningRequest& request) const;
   PlanningResult replan(const PlanningRequest& request);
   PlanningResult evade(const PlanningRequest& request, const ShortestPathTree& tree);
   PlanningResult finish(const PlanningRequest& request, Candidate best, bool goal = true);
