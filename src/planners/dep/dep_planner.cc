@@ -87,6 +87,8 @@ void DepPlanner::clear() {
   flew_since_last_plan_ = true;
   people_seen_ = false;
   trace_.clear();
+  trace_reach_.clear();
+  trace_sure_.clear();
   stats_ = {};
 }
 
@@ -430,9 +432,23 @@ void DepPlanner::recordPeople() {
   const std::vector<TrackedObstacle>& tracks = context_.obstacles->obstacles();
   if (tracks.empty()) return;
   people_seen_ = true;
+  // A cell's points lie within half a diagonal of its centre, so a cell whose centre is within
+  // trace_radius_m + a diagonal of a trace cell's centre may hold a point near it, and one within
+  // trace_radius_m - a diagonal holds only such points (both with room to spare).
+  const double reach = params_.people.trace_radius_m + std::sqrt(2.0) * kTraceCell_m;
+  const double sure = params_.people.trace_radius_m - std::sqrt(2.0) * kTraceCell_m;
+  const int span = static_cast<int>(std::ceil(reach / kTraceCell_m));
   const auto mark = [&](const Vec3& p) {
-    trace_.insert(traceKey(static_cast<int>(std::floor(p.x() / kTraceCell_m)),
-                           static_cast<int>(std::floor(p.y() / kTraceCell_m))));
+    const int ix = static_cast<int>(std::floor(p.x() / kTraceCell_m));
+    const int iy = static_cast<int>(std::floor(p.y() / kTraceCell_m));
+    if (!trace_.insert(traceKey(ix, iy)).second) return;
+    for (int dx = -span; dx <= span; ++dx) {
+      for (int dy = -span; dy <= span; ++dy) {
+        const double d = std::hypot(dx, dy) * kTraceCell_m;
+        if (d <= reach) trace_reach_.insert(traceKey(ix + dx, iy + dy));
+        if (d <= sure) trace_sure_.insert(traceKey(ix + dx, iy + dy));
+      }
+    }
   };
   for (const TrackedObstacle& o : tracks) {
     mark(o.position_m);
@@ -471,6 +487,8 @@ bool DepPlanner::nearTrace(const Vec3& p) const {
   const int span = static_cast<int>(std::ceil(r / kTraceCell_m));
   const int cx = static_cast<int>(std::floor(p.x() / kTraceCell_m));
   const int cy = static_cast<int>(std::floor(p.y() / kTraceCell_m));
+  if (trace_reach_.count(traceKey(cx, cy)) == 0) return false;
+  if (trace_sure_.count(traceKey(cx, cy)) != 0) return true;
   for (int dx = -span; dx <= span; ++dx) {
     for (int dy = -span; dy <= span; ++dy) {
       if (trace_.count(traceKey(cx + dx, cy + dy)) == 0) continue;
@@ -986,6 +1004,7 @@ DepPlanner::EscapeScore DepPlanner::escapeScore(const std::vector<Pose>& waypoin
         const double along = n == 1 ? lo : lo + (hi - lo) * k / (n - 1);
         const Vec3 c = o.position_m + heading * along;
         const Vec3 sep = separation(body, Aabb{c - o.half_extent_m, c + o.half_extent_m});
+        if (sep.x() >= safe || sep.y() >= safe) continue;  // out of the zone sideways
         // Out of the zone sideways or over (under) it: the shallower way out counts. The vertical
         // depth is scaled to the sideways zone so that touching counts the same both ways.
         depth = std::max(depth, std::min(safe - std::hypot(sep.x(), sep.y()),

@@ -158,6 +158,11 @@ class DepPlanner final : public ExplorationPlanner {
   bool people_seen_ = false;
   static constexpr double kTraceCell_m = 0.25;
   std::unordered_set<std::int64_t> trace_;  // xy cells where confirmed tracks' centres have been
+  // Cells with a point within trace_radius_m of a trace cell's centre: a point whose cell is not
+  // here is not near the trace (nearTrace's quick negative; the exact test follows otherwise).
+  std::unordered_set<std::int64_t> trace_reach_;
+  // Cells whose every point is within trace_radius_m of a trace cell's centre (the quick positive).
+  std::unordered_set<std::int64_t> trace_sure_;
   int iterations_without_new_nodes_ = 0;
   // The low-yield rule: what the last trajectory was planned for, and how many fell short.
   struct Outing {
