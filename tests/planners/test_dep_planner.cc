@@ -410,6 +410,15 @@ TEST(DepPlanner, ParamsRoundTripAndErrorsNameTheField) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("dep.evade.speed_spread"), std::string::npos) << e.what();
   }
+  ParamSet flat;
+  flat.set("evade.vertical_gap_m", "0");  // it divides the vertical zone: must be positive
+  try {
+    (void)DepParams::fromParams(flat);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("dep.evade.vertical_gap_m"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

@@ -148,9 +148,9 @@ void DepParams::validate(const std::string& prefix) const {
 
 void EvadeParams::validate(const std::string& prefix) const {
   requireInRange(safe_gap_m, 0.0, 10.0, prefix + ".safe_gap_m");
+  // > 0: it scales the vertical depth (DepPlanner::escapeScore).
+  requirePositive(vertical_gap_m, prefix + ".vertical_gap_m");
   requireInRange(vertical_gap_m, 0.0, 10.0, prefix + ".vertical_gap_m");
-  if (!(vertical_gap_m > 0.0))  // it scales the vertical depth (DepPlanner::escapeScore)
-    throw ConfigError(prefix + ".vertical_gap_m", "must be > 0, got " + text(vertical_gap_m));
   requireInRange(speed_spread, 0.0, 1.0, prefix + ".speed_spread");
   requireInRange(top_speed_mps, 0.0, 10.0, prefix + ".top_speed_mps");
 }

@@ -968,6 +968,8 @@ DepPlanner::EscapeScore DepPlanner::escapeScore(const std::vector<Pose>& waypoin
   const Vec3 half = bare + params_.threat.marginVector();
   const double safe = params_.threat.margin_m + params_.evade.safe_gap_m;
   const double safe_above = params_.threat.vertical_margin_m + params_.evade.vertical_gap_m;
+  // The vertical depth is scaled to the sideways zone so that touching counts the same both ways.
+  const double v_scale = safe / safe_above;
   const double now = request.time_s;
   const double dt = params_.threat.step_s;
   const bool start_free = tight_->isFree(start);
@@ -1005,10 +1007,9 @@ DepPlanner::EscapeScore DepPlanner::escapeScore(const std::vector<Pose>& waypoin
         const Vec3 c = o.position_m + heading * along;
         const Vec3 sep = separation(body, Aabb{c - o.half_extent_m, c + o.half_extent_m});
         if (sep.x() >= safe || sep.y() >= safe) continue;  // out of the zone sideways
-        // Out of the zone sideways or over (under) it: the shallower way out counts. The vertical
-        // depth is scaled to the sideways zone so that touching counts the same both ways.
-        depth = std::max(depth, std::min(safe - std::hypot(sep.x(), sep.y()),
-                                         (safe_above - sep.z()) * safe / safe_above));
+        // Out of the zone sideways or over (under) it: the shallower way out counts.
+        depth = std::max(
+            depth, std::min(safe - std::hypot(sep.x(), sep.y()), (safe_above - sep.z()) * v_scale));
       }
     }
     depth = std::max(0.0, depth);
