@@ -13,6 +13,7 @@ namespace dep {
 
 void CollisionParams::validate(const std::string& prefix) const {
   requireInRange(safety_margin_m, 0.0, 10.0, prefix + ".safety_margin_m");
+  requireInRange(vertical_extra_m, 0.0, 10.0, prefix + ".vertical_extra_m");
 }
 
 namespace {
@@ -94,9 +95,12 @@ CollisionChecker::CollisionChecker(const OccupancyMap& map, const RobotParams& r
   robot.validate();
   params_.validate();
   half_m_ = 0.5 * robot.size_m + Vec3::Constant(params_.safety_margin_m);
+  clear_half_m_ = half_m_;
+  clear_half_m_.z() += params_.vertical_extra_m;
   bounds_ = map.bounds();
   inv_res_ = 1.0 / map.resolution();
   half_vox_ = half_m_ * inv_res_;
+  clear_half_vox_ = clear_half_m_ * inv_res_;
 }
 
 namespace {
@@ -124,6 +128,51 @@ inline bool boxFree(const OccupancyMap& map, const int lo[3], const int hi[3]) {
   return true;
 }
 
+// True if no voxel of the box [lo, hi] that lies inside the grid is occupied.
+inline bool noneOccupied(const OccupancyMap& map, const int lo_in[3], const int hi_in[3]) {
+  const VoxelBlockRange& r = map.range();
+  int lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = std::max(lo_in[a], r.min[a]);
+    hi[a] = std::min(hi_in[a], r.min[a] + r.dims[a] - 1);
+    if (lo[a] > hi[a]) return true;
+  }
+  constexpr auto kOccupied = static_cast<std::uint8_t>(VoxelState::kOccupied);
+  const std::uint8_t* data = map.stateData();
+  const std::int64_t sy = r.dims.x();
+  const std::int64_t sz = sy * r.dims.y();
+  const int nx = hi[0] - lo[0] + 1;
+  std::int64_t plane = r.linear(VoxelIndex(lo[0], lo[1], lo[2]));
+  for (int z = lo[2]; z <= hi[2]; ++z, plane += sz) {
+    const std::uint8_t* row = data + plane;
+    for (int y = lo[1]; y <= hi[1]; ++y, row += sy) {
+      for (int x = 0; x < nx; ++x) {
+        if (row[x] == kOccupied) return false;
+      }
+    }
+  }
+  return true;
+}
+
+// True if the box of half extents H (voxel units) centred on A + t (B - A) overlaps voxel v with
+// positive volume for some t in [0, 1].
+inline bool sweepTouches(const Vec3& A, const Vec3& B, const Vec3& H, const int v[3]) {
+  double t_lo = 0.0, t_hi = 1.0;
+  for (int a = 0; a < 3; ++a) {
+    const double lo = v[a] - H[a], hi = v[a] + 1 + H[a];  // centre positions that overlap
+    const double d = B[a] - A[a];
+    if (d == 0.0) {
+      if (!(lo < A[a] && A[a] < hi)) return false;
+      continue;
+    }
+    double e0 = (lo - A[a]) / d, e1 = (hi - A[a]) / d;
+    if (d < 0.0) std::swap(e0, e1);
+    t_lo = std::max(t_lo, e0);
+    t_hi = std::min(t_hi, e1);
+  }
+  return t_lo < t_hi;
+}
+
 }  // namespace
 
 bool CollisionChecker::isFree(const Vec3& p) const {
@@ -134,14 +183,44 @@ bool CollisionChecker::isFree(const Vec3& p) const {
     lo[a] = static_cast<int>(std::floor(c[a] - half_vox_[a]));
     hi[a] = static_cast<int>(std::ceil(c[a] + half_vox_[a])) - 1;
   }
-  return boxFree(map_, lo, hi);
+  if (!boxFree(map_, lo, hi)) return false;
+  if (params_.vertical_extra_m <= 0.0) return true;
+  // The layers above and below the box that the vertical extra reaches must not be occupied.
+  const int below = static_cast<int>(std::floor(c.z() - clear_half_vox_.z()));
+  const int above = static_cast<int>(std::ceil(c.z() + clear_half_vox_.z())) - 1;
+  const int lo_below[3] = {lo[0], lo[1], below}, hi_below[3] = {hi[0], hi[1], lo[2] - 1};
+  const int lo_above[3] = {lo[0], lo[1], hi[2] + 1}, hi_above[3] = {hi[0], hi[1], above};
+  return noneOccupied(map_, lo_below, hi_below) && noneOccupied(map_, lo_above, hi_above);
 }
 
 bool CollisionChecker::segmentFree(const Vec3& a, const Vec3& b) const {
   // The bounds are convex, so both ends inside keeps the whole segment inside.
   if (!bounds_.contains(a) || !bounds_.contains(b)) return false;
-  return sweepBox(a * inv_res_, b * inv_res_, half_vox_,
-                  [this](const int lo[3], const int hi[3]) { return boxFree(map_, lo, hi); });
+  const Vec3 A = a * inv_res_, B = b * inv_res_;
+  if (params_.vertical_extra_m <= 0.0) {
+    return sweepBox(A, B, half_vox_,
+                    [this](const int lo[3], const int hi[3]) { return boxFree(map_, lo, hi); });
+  }
+  // One sweep of the box grown on z: a voxel the bare sweep also touches must be known free, one
+  // only the vertical extra reaches must not be occupied (unknown is fine there).
+  constexpr auto kFree = static_cast<std::uint8_t>(VoxelState::kFree);
+  constexpr auto kOccupied = static_cast<std::uint8_t>(VoxelState::kOccupied);
+  const VoxelBlockRange& r = map_.range();
+  const std::uint8_t* data = map_.stateData();
+  return sweepBox(A, B, clear_half_vox_, [&](const int lo[3], const int hi[3]) {
+    int v[3];
+    for (v[2] = lo[2]; v[2] <= hi[2]; ++v[2]) {
+      for (v[1] = lo[1]; v[1] <= hi[1]; ++v[1]) {
+        for (v[0] = lo[0]; v[0] <= hi[0]; ++v[0]) {
+          const VoxelIndex i(v[0], v[1], v[2]);
+          const std::uint8_t state = r.contains(i) ? data[r.linear(i)] : 0xFF;
+          if (state == kFree) continue;
+          if (state == kOccupied || sweepTouches(A, B, half_vox_, v)) return false;
+        }
+      }
+    }
+    return true;
+  });
 }
 
 bool CollisionChecker::pathFree(const std::vector<Vec3>& points) const {

@@ -78,6 +78,7 @@ void visitSessionParams(P& p, F&& f) {
     f(key.c_str(), value);
   });
   f("collision.safety_margin_m", p.collision.safety_margin_m);
+  f("collision.vertical_extra_m", p.collision.vertical_extra_m);
   f("map.p_hit", p.map.p_hit);
   f("map.p_miss", p.map.p_miss);
   f("map.p_clamp_min", p.map.p_clamp_min);

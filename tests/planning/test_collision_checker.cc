@@ -88,6 +88,13 @@ bool allFree(const OccupancyMap& map, const VoxelSet& voxels) {
   return true;
 }
 
+bool noneOccupied(const OccupancyMap& map, const VoxelSet& voxels) {
+  for (const auto& [x, y, z] : voxels) {
+    if (map.state(VoxelIndex(x, y, z)) == VoxelState::kOccupied) return false;
+  }
+  return true;
+}
+
 Vec3 randomIn(Rng& rng, const Aabb& b) {
   return {rng.uniform(b.min.x(), b.max.x()), rng.uniform(b.min.y(), b.max.y()),
           rng.uniform(b.min.z(), b.max.z())};
@@ -150,8 +157,9 @@ TEST(CollisionChecker, FootprintAndIsFreeMatchBruteForce) {
   OccupancyMap map(OccupancyMapParams{}, Aabb(Vec3(0, 0, 0), Vec3(4, 4, 2)));
   test::randomStates(map, rng, 0.96, 0.02);
   const CollisionChecker cc(map, RobotParams{});
+  const CollisionChecker vertical(map, RobotParams{}, CollisionParams{0.0, 0.2});
   const Vec3 h = cc.halfExtent_m();
-  int free_count = 0;
+  int free_count = 0, vertical_free = 0;
   std::vector<VoxelIndex> fp;
   for (int i = 0; i < 3000; ++i) {
     // Some points outside the bounds too.
@@ -163,11 +171,18 @@ TEST(CollisionChecker, FootprintAndIsFreeMatchBruteForce) {
     EXPECT_EQ(got, want);
     const bool expect = map.bounds().contains(p) && allFree(map, want);
     EXPECT_EQ(cc.isFree(p), expect) << p.transpose();
+    EXPECT_EQ(vertical.isFree(p),
+              expect && noneOccupied(map, analyticSweep(p, p, vertical.clearHalfExtent_m(),
+                                                        map.resolution())))
+        << p.transpose();
+    vertical_free += vertical.isFree(p) ? 1 : 0;
     free_count += expect ? 1 : 0;
   }
   // Both outcomes occur often enough for the comparison to mean something.
   EXPECT_GT(free_count, 100);
   EXPECT_LT(free_count, 2900);
+  EXPECT_GT(vertical_free, 50);
+  EXPECT_LT(vertical_free, free_count);
 }
 
 TEST(CollisionChecker, SegmentFreeMatchesBruteForceOnRandomMaps) {
@@ -176,13 +191,16 @@ TEST(CollisionChecker, SegmentFreeMatchesBruteForceOnRandomMaps) {
     OccupancyMap map(OccupancyMapParams{}, Aabb(Vec3(0, 0, 0), Vec3(5, 5, 2.4)));
     // Occupied and unknown alike block.
     test::randomStates(map, rng, 1.0 - p_blocked, 0.5 * p_blocked);
-    for (const double margin : {0.0, 0.1}) {
-      const CollisionChecker cc(map, RobotParams{}, CollisionParams{margin});
+    for (const CollisionParams params :
+         {CollisionParams{0.0}, CollisionParams{0.1}, CollisionParams{0.1, 0.1}}) {
+      const CollisionChecker cc(map, RobotParams{}, params);
       int free_count = 0, total = 0;
       for (int i = 0; i < 600; ++i) {
         const auto [a, b] = randomSegment(rng, map.bounds().inflated(0.2), i);
+        // The vertical extra: the grown sweep holds no occupied voxel (unknown is allowed).
         const bool expect = map.bounds().contains(a) && map.bounds().contains(b) &&
-                            allFree(map, analyticSweep(a, b, cc.halfExtent_m(), 0.2));
+                            allFree(map, analyticSweep(a, b, cc.halfExtent_m(), 0.2)) &&
+                            noneOccupied(map, analyticSweep(a, b, cc.clearHalfExtent_m(), 0.2));
         EXPECT_EQ(cc.segmentFree(a, b), expect) << a.transpose() << " -> " << b.transpose();
         EXPECT_EQ(cc.pathFree({a, b}), expect);
         free_count += expect ? 1 : 0;
@@ -291,6 +309,38 @@ TEST(CollisionChecker, ClearanceFromEsdf) {
             1.0 - 1e-9);
 }
 
+TEST(CollisionChecker, VerticalExtraKeepsTheBoxOffAFenceTop) {
+  // A fence along x = 2 whose voxels are occupied up to z = 1.2 and free above: the top of the
+  // real fence may hide in the free voxel [1.2, 1.4), so with vertical_extra_m the box must stay
+  // a whole voxel (0.1 + 0.1 m) above the last occupied one; sideways nothing changes.
+  OccupancyMap map(OccupancyMapParams{}, Aabb(Vec3(0, 0, 0), Vec3(4, 4, 2.4)));
+  const VoxelBlockRange& r = map.range();
+  for (std::int64_t k = 0; k < r.count(); ++k) {
+    const VoxelIndex i = r.fromLinear(k);
+    map.setState(i, i.x() == 10 && i.z() < 6 ? VoxelState::kOccupied : VoxelState::kFree);
+  }
+  const CollisionChecker margin(map, RobotParams{}, CollisionParams{0.1});
+  const CollisionChecker vertical(map, RobotParams{}, CollisionParams{0.1, 0.1});
+  EXPECT_TRUE(vertical.halfExtent_m().isApprox(Vec3(0.3, 0.3, 0.25), 1e-12));
+  EXPECT_TRUE(vertical.clearHalfExtent_m().isApprox(Vec3(0.3, 0.3, 0.35), 1e-12));
+  // Over the fence: the margin alone lets the body's bottom rest at 1.30 m.
+  EXPECT_TRUE(margin.isFree(Vec3(2.1, 2, 1.45)));
+  EXPECT_FALSE(vertical.isFree(Vec3(2.1, 2, 1.45)));
+  EXPECT_FALSE(vertical.isFree(Vec3(2.1, 2, 1.54)));
+  EXPECT_TRUE(vertical.isFree(Vec3(2.1, 2, 1.55)));
+  EXPECT_FALSE(vertical.segmentFree(Vec3(1, 2, 1.45), Vec3(3, 2, 1.45)));
+  EXPECT_TRUE(vertical.segmentFree(Vec3(1, 2, 1.55), Vec3(3, 2, 1.55)));
+  // Unknown voxels in the extra layers do not block; an unknown voxel in the box itself does.
+  map.setState(VoxelIndex(5, 10, 9), VoxelState::kUnknown);  // [1.0, 1.2) x [2.0, 2.2) x [1.8, 2.0)
+  EXPECT_TRUE(vertical.isFree(Vec3(1.1, 2.1, 1.55)));        // box top 1.80, extra to 1.90
+  EXPECT_FALSE(vertical.isFree(Vec3(1.1, 2.1, 1.65)));       // box top 1.90
+  // Beside the fence both stop at the same place.
+  for (const CollisionChecker* cc : {&margin, &vertical}) {
+    EXPECT_TRUE(cc->isFree(Vec3(1.7, 2, 0.8)));
+    EXPECT_FALSE(cc->isFree(Vec3(1.71, 2, 0.8)));
+  }
+}
+
 TEST(CollisionChecker, ParamsValidation) {
   const OccupancyMap map(OccupancyMapParams{}, Aabb(Vec3(0, 0, 0), Vec3(1, 1, 1)));
   try {
@@ -298,6 +348,12 @@ TEST(CollisionChecker, ParamsValidation) {
     FAIL() << "expected ConfigError";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("collision.safety_margin_m"), std::string::npos);
+  }
+  try {
+    const CollisionChecker cc(map, RobotParams{}, CollisionParams{0.1, -0.05});
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("collision.vertical_extra_m"), std::string::npos);
   }
   RobotParams bad;
   bad.size_m = Vec3(0.4, -1.0, 0.3);

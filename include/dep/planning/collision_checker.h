@@ -21,8 +21,16 @@ struct CollisionParams {
   /// the planners' business, through clearance_m()). With the default 0.4 x 0.4 x 0.3 m box and
   /// 0.2 m voxels the checked footprint is 2-3 voxels per axis.
   double safety_margin_m = 0.0;
+  /// How far above and below the margin-grown box no voxel may be occupied [m], default 0.0.
+  /// Unknown voxels are allowed there (the camera never sees straight above or below the robot).
+  /// The top of a fence or a table, and a roof, are seen edge-on by a level camera: the voxel
+  /// holding the top is crossed by many rays that pass just over it and hit by few, so the map
+  /// often calls it free, and up to a voxel of surface hides in it. A box allowed to rest on the
+  /// last occupied voxel then sits inside the fence's top.
+  double vertical_extra_m = 0.0;
 
-  /// Throws ConfigError naming the field (prefixed by `prefix`): safety_margin_m in [0, 10].
+  /// Throws ConfigError naming the field (prefixed by `prefix`): safety_margin_m and
+  /// vertical_extra_m in [0, 10].
   void validate(const std::string& prefix = "collision") const;
 };
 
@@ -33,7 +41,9 @@ struct CollisionParams {
 /// A voxel is in the robot's footprint if it overlaps the box with positive volume (a box face
 /// lying exactly on a voxel face does not touch the next voxel). A position is free if its centre
 /// lies inside the map's bounds() and every footprint voxel is known FREE: unknown voxels, and
-/// voxels outside the map's grid, are not free.
+/// voxels outside the map's grid, are not free. With vertical_extra_m > 0 the box grown on z by
+/// it (clearHalfExtent_m()) must also hold no occupied voxel; segments likewise (one sweep of the
+/// grown box, each voxel it touches that the plain sweep does not is only tested for occupancy).
 ///
 /// Segments are checked exactly, not by sampling: the box swept along a segment overlaps voxel V
 /// iff the segment meets V grown by the box's half extent, and the footprint changes only when a
@@ -63,7 +73,8 @@ class CollisionChecker {
 
   /// Every voxel the box touches while its centre moves along [a, b], whatever its state and
   /// whether inside the grid or not, into `out` (cleared first), each voxel once, in sweep order.
-  /// The set segmentFree() checks; for tests, tools and pictures. Empty for non-finite ends.
+  /// The set segmentFree() requires known free (not the vertical extra); for tests, tools and
+  /// pictures. Empty for non-finite ends.
   void sweptVoxels(const Vec3& a, const Vec3& b, std::vector<VoxelIndex>& out) const;
   /// The voxels of the footprint at `p` (whatever their state) into `out` (cleared first).
   void footprintVoxels(const Vec3& p, std::vector<VoxelIndex>& out) const;
@@ -79,6 +90,9 @@ class CollisionChecker {
 
   /// Half extents of the checked box (half the robot size plus the margin) [m].
   [[nodiscard]] const Vec3& halfExtent_m() const { return half_m_; }
+  /// Half extents of the box that must hold no occupied voxel: halfExtent_m() grown on z by
+  /// vertical_extra_m [m].
+  [[nodiscard]] const Vec3& clearHalfExtent_m() const { return clear_half_m_; }
   /// The region the robot centre must stay in (the map's bounds).
   [[nodiscard]] const Aabb& bounds() const { return bounds_; }
   /// The map checked against.
@@ -91,9 +105,11 @@ class CollisionChecker {
   const Esdf* esdf_;
   CollisionParams params_;
   Vec3 half_m_;
+  Vec3 clear_half_m_;
   Aabb bounds_;
   double inv_res_;
   Vec3 half_vox_;  // half extents in voxel units
+  Vec3 clear_half_vox_;
 };
 
 }  // namespace dep

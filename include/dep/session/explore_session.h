@@ -80,7 +80,9 @@ struct ExploreSessionParams {
   /// "collision.*": safety_margin_m, default 0.1 m here (not CollisionParams' 0): map voxels
   /// only partly filled by a surface are often seen free, so a planner flying the bare box along
   /// a wall grazes it; the margin keeps paths a voxel's worth off (docs/dep-planner.md).
-  CollisionParams collision = CollisionParams{0.1};
+  /// vertical_extra_m, default 0: 0.1 m removed two thirds of the fence-top collisions but held
+  /// robots over walls and counters whose tops it saw after arriving (docs/dep-planner.md).
+  CollisionParams collision = CollisionParams{0.1, 0.0};
   /// "map.*": p_hit, p_miss, p_clamp_min, p_clamp_max, p_occupied, ray_sampling
   /// (sampled|per_pixel). The resolution is the scenario's map_resolution_m (the coverage
   /// reference uses the same lattice), so map.resolution_m is not a parameter.

@@ -56,8 +56,10 @@ void DepPlanner::setup(const PlanningContext& context) {
   clear();
   context_ = context;
   gain_ = std::make_unique<GainEvaluator>(*context.map, context.sensor, params_.gain);
-  tight_ = std::make_unique<CollisionChecker>(*context.map, context.robot, CollisionParams{},
-                                              context.esdf);
+  // The tight box drops the safety margin (a narrow door) but keeps the vertical extra.
+  tight_ = std::make_unique<CollisionChecker>(
+      *context.map, context.robot,
+      CollisionParams{0.0, context.collision->params().vertical_extra_m}, context.esdf);
   if (context.esdf != nullptr && params_.refine) {
     optimizer_ =
         std::make_unique<TrajectoryOptimizer>(*context.collision, *context.esdf, context.robot,

@@ -144,7 +144,7 @@ class DepPlanner final : public ExplorationPlanner {
   Roadmap roadmap_;
   std::unique_ptr<GainEvaluator> gain_;
   std::unique_ptr<TrajectoryOptimizer> optimizer_;
-  std::unique_ptr<CollisionChecker> tight_;         // the bare robot box (no safety margin)
+  std::unique_ptr<CollisionChecker> tight_;         // no safety margin (the vertical extra is kept)
   std::vector<std::vector<EdgeState>> edge_state_;  // parallel to roadmap_.neighbours(id)
   std::vector<char> zeroed_;                        // per node
   std::vector<char> dead_;        // per node: no longer fits the bare robot box (see buryNodes)
