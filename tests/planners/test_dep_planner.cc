@@ -352,6 +352,46 @@ TEST(DepPlanner, PeopleExposurePricesTheLayerAndTheRoute) {
   EXPECT_EQ(planner.exposureCost(low), p.people.trace_cost) << "the trace is remembered";
 }
 
+TEST(DepPlanner, HeadLayerIsFilledOncePeopleAreSeen) {
+  // The hall is 3 m high with its floor at 0.2 m: centres over heads (bare box bottom >= 0.2 +
+  // 1.8 + 0.25) lie in a layer [2.40, 2.65] m. Uniform samples d_min apart cover that layer from
+  // below, so without the head fill many known-free spots of it have no over-head node within
+  // d_min; with it every one has one within d_min plus a voxel's diagonal (the fill's node may sit
+  // anywhere in the voxel).
+  for (const bool head_layer : {false, true}) {
+    World w({Vec3(3, 4, 1.2), Vec3(8, 4, 1.2)}, 4.0);
+    DepParams p = noRefine();
+    p.people.head_layer = head_layer;
+    DepPlanner planner(p);
+    planner.setup(w.context);
+    w.obstacles.list = {walkerTrack(1, Vec3(5.5, 1.5, 0.9), Vec3(0.5, 0.0, 0.0))};
+    planner.mapUpdated(MapUpdate{});
+    ASSERT_TRUE(planner.peopleSeen());
+    ASSERT_EQ(planner.plan(requestAt(Vec3(3, 4, 1.2)), {}).status, PlanningStatus::kTrajectory);
+    const double reach = p.d_min_m + std::sqrt(2.0) * w.map.resolution();
+    Rng probe(5);
+    int spots = 0, none_within_d_min = 0, none_within_reach = 0;
+    for (int i = 0; i < 4000; ++i) {
+      const Vec3 q(probe.uniform(0, 12), probe.uniform(0, 8), 2.43);
+      if (!w.collision->isFree(q) || planner.exposureCost(q) != 1.0) continue;
+      ++spots;
+      double nearest = 1e9;
+      for (const RoadmapNode& n : planner.roadmap().nodes()) {
+        if (planner.exposureCost(n.position_m) == 1.0)
+          nearest = std::min(nearest, (n.position_m - q).norm());
+      }
+      none_within_d_min += nearest >= p.d_min_m ? 1 : 0;
+      none_within_reach += nearest >= reach ? 1 : 0;
+    }
+    ASSERT_GT(spots, 500);
+    if (head_layer) {
+      EXPECT_EQ(none_within_reach, 0);
+    } else {
+      EXPECT_GT(none_within_d_min, spots / 5);
+    }
+  }
+}
+
 TEST(DepPlanner, EscapeScoreCountsLanesSidewaysAndOverHeads) {
   // Oracle values from the definition (docs/dep-planner.md): a person 1 m from a hovering robot
   // and walking at it puts the robot in its lane (penalty > 0); 2.5 m up, the robot box's bottom

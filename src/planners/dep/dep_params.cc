@@ -74,6 +74,7 @@ void visit(DepParams& p, const FieldVisitor& v) {
   v.real("people.trace_cost", p.people.trace_cost);
   v.real("people.trace_radius_m", p.people.trace_radius_m);
   v.real("people.trace_extend_m", p.people.trace_extend_m);
+  v.flag("people.head_layer", p.people.head_layer);
 }
 
 }  // namespace

@@ -80,6 +80,8 @@ void DepPlanner::clear() {
   suspects_.clear();
   suspect_.clear();
   coverage_.clear();
+  head_.clear();
+  head_swept_ = false;
   last_path_m_.clear();
   last_unrefined_.clear();
   last_candidates_.clear();
@@ -167,7 +169,9 @@ void DepPlanner::buryNodes() {
         for (int y = box.min.y(); y < box.min.y() + box.dims.y(); ++y)
           for (int x = box.min.x(); x < box.min.x() + box.dims.x(); ++x) {
             const VoxelIndex v(x, y, z);
-            if (grid.contains(v)) coverage_[static_cast<std::size_t>(grid.linear(v))] = kUncovered;
+            if (!grid.contains(v)) continue;
+            coverage_[static_cast<std::size_t>(grid.linear(v))] = kUncovered;
+            if (!head_.empty()) head_[static_cast<std::size_t>(grid.linear(v))] = kUncovered;
           }
     }
     dead_[i] = dead ? 1 : 0;
@@ -187,7 +191,73 @@ int DepPlanner::grow(const Vec3& robot_m, const TerminationCondition& stop,
   if (!local.empty()) n += sampleStage(local, stop, added);
   n += sampleStage(bounds, stop, added);
   if (params_.gap_fill && !stop()) n += gapFill(local, added);
+  if (params_.people.head_layer && !stop()) n += headFill(local, added);
   return n;
+}
+
+bool DepPlanner::liveOverHeadNodeWithin(const Vec3& p, double radius_m) const {
+  for (const Neighbor& nb : roadmap_.index().radius(p, radius_m)) {
+    if (nb.distance_m < radius_m && !dead_[static_cast<std::size_t>(nb.id)] &&
+        !belowHeads(roadmap_.node(nb.id).position_m))
+      return true;
+  }
+  return false;
+}
+
+int DepPlanner::headFill(const Aabb& local, std::vector<NodeId>& added) {
+  // Once people have been seen, over their heads is the cheap way across their routes
+  // (exposureCost). Under a low ceiling that layer is thin (0.15 m of centre height in a 2.5 m
+  // corridor), and nodes d_min apart cover it from below, so uniform draws and the gap fill leave
+  // it all but empty. Here every free voxel that holds the lowest over-head centre height of its
+  // column (over each floor: tiers, a stage) gets an over-head node within d_min, even beside
+  // nodes of the layer below. The whole grid once, then the columns of the local region.
+  if (!people_seen_) return 0;
+  const OccupancyMap& map = *context_.map;
+  const VoxelBlockRange& grid = map.range();
+  if (head_.size() != static_cast<std::size_t>(grid.count()))
+    head_.assign(static_cast<std::size_t>(grid.count()), kUncovered);
+  const VoxelBlockRange columns =
+      head_swept_ ? VoxelBlockRange::covering(map.lattice(), local.intersection(map.gridBox()))
+                  : grid;
+  head_swept_ = true;
+  const std::uint8_t* states = map.stateData();
+  const double res = map.resolution();
+  const double floor_m = map.bounds().min.z();
+  const double lift =
+      params_.people.height_m + params_.people.clearance_m + 0.5 * context_.robot.size_m.z();
+  constexpr double kCushion = 0.02;  // nodes strictly over heads, whatever the rounding
+  Rng& rng = *context_.rng;
+  int count = 0;
+  for (int y = columns.min.y(); y < columns.min.y() + columns.dims.y(); ++y) {
+    for (int x = columns.min.x(); x < columns.min.x() + columns.dims.x(); ++x) {
+      // Walk the column upwards, as floorBelow() walks downwards: the floor is the top of the
+      // last voxel that is not known free (the bounds' floor below the first one).
+      double floor_top = floor_m;
+      for (int z = grid.min.z(); z < grid.min.z() + grid.dims.z(); ++z) {
+        const VoxelIndex v(x, y, z);
+        if (!grid.contains(v)) continue;
+        const std::int64_t k = grid.linear(v);
+        const Aabb box = map.lattice().voxelBox(v);
+        if (states[k] != static_cast<std::uint8_t>(VoxelState::kFree)) {
+          if (0.5 * (box.min.z() + box.max.z()) > floor_m) floor_top = box.max.z();
+          continue;
+        }
+        std::uint8_t& c = head_[static_cast<std::size_t>(k)];
+        const double z0 = floor_top + lift + kCushion;
+        if (c == kCovered || z0 < box.min.z() || z0 >= box.max.z()) continue;
+        const Vec3 p(box.min.x() + rng.uniform() * res, box.min.y() + rng.uniform() * res, z0);
+        if (liveOverHeadNodeWithin(p, params_.d_min_m)) {
+          c = kCovered;
+          continue;
+        }
+        if (!map.bounds().contains(p) || !tight_->isFree(p) || belowHeads(p)) continue;
+        added.push_back(addNode(p));
+        c = kCovered;
+        ++count;
+      }
+    }
+  }
+  return count;
 }
 
 int DepPlanner::gapFill(const Aabb& local, std::vector<NodeId>& added) {
@@ -504,7 +574,7 @@ bool DepPlanner::nearTrace(const Vec3& p) const {
 
 bool DepPlanner::belowHeads(const Vec3& p) const {
   const PeopleParams& pp = params_.people;
-  const double bottom = p.z() - context_.collision->halfExtent_m().z();
+  const double bottom = p.z() - 0.5 * context_.robot.size_m.z();
   return bottom < floorBelow(p) + pp.height_m + pp.clearance_m;
 }
 
@@ -522,6 +592,18 @@ double DepPlanner::edgeCost(const Vec3& a, const Vec3& b, double length_m) const
     sum += w * exposureCost(a + (b - a) * (static_cast<double>(i) / n));
   }
   return length_m * sum / n;
+}
+
+double DepPlanner::excessExposure(const std::vector<Pose>& path) const {
+  if (!people_seen_) return 0.0;
+  double excess = 0.0;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const Vec3& a = path[i].position_m;
+    const Vec3& b = path[i + 1].position_m;
+    const double length = (b - a).norm();
+    excess += edgeCost(a, b, length) - length;
+  }
+  return excess;
 }
 
 void DepPlanner::rank(std::vector<Candidate>& candidates) const {
@@ -722,7 +804,10 @@ PlanningResult DepPlanner::finish(const PlanningRequest& request, Candidate best
     r.stats.emplace_back("opt_length_ratio", opt.length_ratio);
     r.stats.emplace_back("opt_distance_ratio", opt.distance_ratio);
     r.stats.emplace_back("opt_evaluations", opt.evaluations);
-    if (opt.improved && !threatened(opt.waypoints, request)) {
+    // The refinement knows nothing of people: a shortcut may dip from over heads into their
+    // layer. Such a path keeps the unrefined one.
+    if (opt.improved && !threatened(opt.waypoints, request) &&
+        excessExposure(opt.waypoints) <= excessExposure(path) + 1e-9) {
       path = std::move(opt.waypoints);
       stats_.refined = true;
     }

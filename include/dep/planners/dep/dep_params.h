@@ -23,7 +23,7 @@ struct PeopleParams {
   /// Tallest person expected above the floor [m], default 1.8 (the tracker's boxes are lower
   /// bounds: people are often only partly in view).
   double height_m = 1.8;
-  /// Gap between the robot box and a head [m], default 0.25: the tracker pads a seen head by
+  /// Gap between the bare robot box and a head [m], default 0.25: the tracker pads a seen head by
   /// 0.1 and the threat check keeps threat.vertical_margin_m (0.1) above that.
   double clearance_m = 0.25;
   double layer_cost = 2.0;  ///< cost per metre in the people layer, default 2 (>= 1)
@@ -36,6 +36,9 @@ struct PeopleParams {
   /// A moving track also marks its route ahead and behind along its velocity, this far [m],
   /// default 3 (people walk straight lines for a while; the route is where they come back).
   double trace_extend_m = 3.0;
+  /// Once people are seen, keep the layer just over their heads sampled (DepPlanner::headFill),
+  /// default true.
+  bool head_layer = true;
 
   /// Throws ConfigError naming the field (prefixed by `prefix`).
   void validate(const std::string& prefix) const;

@@ -107,6 +107,9 @@ class DepPlanner final : public ExplorationPlanner {
   int bridge(const ShortestPathTree& tree);
   int sampleStage(const Aabb& region, const TerminationCondition& stop, std::vector<NodeId>& added);
   int gapFill(const Aabb& local, std::vector<NodeId>& added);
+  // Over-head nodes wherever the layer just over people's heads is free (see headFill).
+  int headFill(const Aabb& local, std::vector<NodeId>& added);
+  [[nodiscard]] bool liveOverHeadNodeWithin(const Vec3& p, double radius_m) const;
   int connect(const std::vector<NodeId>& added);
   [[nodiscard]] bool sensorCondition(const Vec3& a, const Vec3& b) const;
   [[nodiscard]] bool edgeUsable(NodeId from, NodeId to, bool tight);
@@ -136,6 +139,8 @@ class DepPlanner final : public ExplorationPlanner {
   [[nodiscard]] bool nearTrace(const Vec3& p) const;
   [[nodiscard]] bool belowHeads(const Vec3& p) const;
   [[nodiscard]] double edgeCost(const Vec3& a, const Vec3& b, double length_m) const;
+  // Exposure along `path` beyond its length (sum of edgeCost - length); 0 before people are seen.
+  [[nodiscard]] double excessExposure(const std::vector<Pose>& path) const;
   void rank(std::vector<Candidate>& candidates) const;
 
   DepParams params_;
@@ -152,6 +157,8 @@ class DepPlanner final : public ExplorationPlanner {
   std::vector<char> suspect_;     // per node: listed in suspects_
   static constexpr std::uint8_t kUncovered = 0, kCovered = 1, kNoFit = 2;
   std::vector<std::uint8_t> coverage_;  // per map voxel: gap-fill state (see gapFill)
+  std::vector<std::uint8_t> head_;      // per map voxel: head-fill state (see headFill)
+  bool head_swept_ = false;             // headFill has visited the whole grid once
   std::vector<Vec3> last_path_m_;       // waypoints of the last trajectory
   std::vector<Pose> last_unrefined_;
   std::vector<NodeId> last_candidates_;
