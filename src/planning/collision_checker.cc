@@ -105,13 +105,10 @@ CollisionChecker::CollisionChecker(const OccupancyMap& map, const RobotParams& r
 
 namespace {
 
-// True if every voxel of the box [lo, hi] is inside the grid and known free.
-inline bool boxFree(const OccupancyMap& map, const int lo[3], const int hi[3]) {
+// True if every voxel state of the box [lo, hi], which must lie inside the grid, passes `ok`.
+template <class Ok>
+inline bool allVoxels(const OccupancyMap& map, const int lo[3], const int hi[3], Ok&& ok) {
   const VoxelBlockRange& r = map.range();
-  for (int a = 0; a < 3; ++a) {
-    if (lo[a] < r.min[a] || hi[a] >= r.min[a] + r.dims[a]) return false;
-  }
-  constexpr auto kFree = static_cast<std::uint8_t>(VoxelState::kFree);
   const std::uint8_t* data = map.stateData();
   const std::int64_t sy = r.dims.x();
   const std::int64_t sz = sy * r.dims.y();
@@ -121,11 +118,21 @@ inline bool boxFree(const OccupancyMap& map, const int lo[3], const int hi[3]) {
     const std::uint8_t* row = data + plane;
     for (int y = lo[1]; y <= hi[1]; ++y, row += sy) {
       for (int x = 0; x < nx; ++x) {
-        if (row[x] != kFree) return false;
+        if (!ok(row[x])) return false;
       }
     }
   }
   return true;
+}
+
+// True if every voxel of the box [lo, hi] is inside the grid and known free.
+inline bool boxFree(const OccupancyMap& map, const int lo[3], const int hi[3]) {
+  const VoxelBlockRange& r = map.range();
+  for (int a = 0; a < 3; ++a) {
+    if (lo[a] < r.min[a] || hi[a] >= r.min[a] + r.dims[a]) return false;
+  }
+  constexpr auto kFree = static_cast<std::uint8_t>(VoxelState::kFree);
+  return allVoxels(map, lo, hi, [](std::uint8_t state) { return state == kFree; });
 }
 
 // True if no voxel of the box [lo, hi] that lies inside the grid is occupied.
@@ -138,20 +145,7 @@ inline bool noneOccupied(const OccupancyMap& map, const int lo_in[3], const int 
     if (lo[a] > hi[a]) return true;
   }
   constexpr auto kOccupied = static_cast<std::uint8_t>(VoxelState::kOccupied);
-  const std::uint8_t* data = map.stateData();
-  const std::int64_t sy = r.dims.x();
-  const std::int64_t sz = sy * r.dims.y();
-  const int nx = hi[0] - lo[0] + 1;
-  std::int64_t plane = r.linear(VoxelIndex(lo[0], lo[1], lo[2]));
-  for (int z = lo[2]; z <= hi[2]; ++z, plane += sz) {
-    const std::uint8_t* row = data + plane;
-    for (int y = lo[1]; y <= hi[1]; ++y, row += sy) {
-      for (int x = 0; x < nx; ++x) {
-        if (row[x] == kOccupied) return false;
-      }
-    }
-  }
-  return true;
+  return allVoxels(map, lo, hi, [](std::uint8_t state) { return state != kOccupied; });
 }
 
 // True if the box of half extents H (voxel units) centred on A + t (B - A) overlaps voxel v with

@@ -234,8 +234,7 @@ int DepPlanner::headFill(const Aabb& local, std::vector<NodeId>& added) {
       // last voxel that is not known free (the bounds' floor below the first one).
       double floor_top = floor_m;
       for (int z = grid.min.z(); z < grid.min.z() + grid.dims.z(); ++z) {
-        const VoxelIndex v(x, y, z);
-        if (!grid.contains(v)) continue;
+        const VoxelIndex v(x, y, z);  // columns and z lie inside the grid
         const std::int64_t k = grid.linear(v);
         const Aabb box = map.lattice().voxelBox(v);
         if (states[k] != static_cast<std::uint8_t>(VoxelState::kFree)) {
@@ -250,7 +249,8 @@ int DepPlanner::headFill(const Aabb& local, std::vector<NodeId>& added) {
           c = kCovered;
           continue;
         }
-        if (!map.bounds().contains(p) || !tight_->isFree(p) || belowHeads(p)) continue;
+        // p is over heads by construction: floorBelow(p) walks down through v to floor_top.
+        if (!map.bounds().contains(p) || !tight_->isFree(p)) continue;
         added.push_back(addNode(p));
         c = kCovered;
         ++count;
