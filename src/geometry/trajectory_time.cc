@@ -69,7 +69,7 @@ void MotionModelParams::validate(const std::string& prefix) const {
 TrajectoryProfile TrajectoryProfile::build(const RobotParams& robot, const MotionModelParams& model,
                                            const std::vector<Vec4>& nodes, double start_speed,
                                            const std::vector<int>& waypoint_nodes, bool arc_start,
-                                           bool* feasible) {
+                                           bool* feasible, bool stop_at_first) {
   if (feasible != nullptr) *feasible = true;
   const auto infeasible = [&]() {
     if (feasible != nullptr) *feasible = false;
@@ -118,6 +118,7 @@ TrajectoryProfile TrajectoryProfile::build(const RobotParams& robot, const Motio
       c.max_speed = std::min(lim[k - 1].speed, lim[k].speed);
       continue;
     }
+    if (stop_at_first && k == 1) continue;  // a stop
     const bool start_arc = arc_start && k == 1;
     if (start_arc && (c.theta > std::numbers::pi - kAngleEps || len[0] > 0.5 * len[1])) {
       return infeasible();
@@ -350,7 +351,22 @@ TrajectoryProfile TrajectoryProfile::fromWaypoints(const RobotParams& robot,
   double speed = 0.0;
   std::vector<Vec4> nodes = startNodes(robot, rho, start, &speed);
   const std::vector<int> waypoint_nodes = appendWaypoints(rho, waypoints, nodes);
-  return build(robot, model, nodes, speed, waypoint_nodes);
+  // A path that turns back by more than a right angle: brake at once and stop at the braking
+  // distance. With the full lead-in the profile first flies on at speed; a trajectory replaced
+  // every frame (escapes from moving obstacles are) would then never slow down or turn, and fly
+  // straight on into the person it was fleeing.
+  bool stop_at_lead = false;
+  if (speed > 0.0 && nodes.size() >= 3) {
+    const Vec4 e = (nodes[1] - nodes[0]).normalized();
+    const Vec4 after = nodes[2] - nodes[1];
+    if (after.norm() > kLengthEps && e.dot(after) < 0.0) {
+      const Limits lim = lineLimits(robot, rho, e);
+      constexpr double kBrakingLeadIn = 0.51;  // of speed^2 / accel: the braking distance + 2 %
+      nodes[1] = nodes[0] + (kBrakingLeadIn * speed * speed / lim.accel) * e;
+      stop_at_lead = true;
+    }
+  }
+  return build(robot, model, nodes, speed, waypoint_nodes, false, nullptr, stop_at_lead);
 }
 
 TrajectoryProfile TrajectoryProfile::yawScan(const RobotParams& robot,

@@ -341,6 +341,35 @@ TEST(Vehicle, ReplanningEveryFrameStaysWithinTheLimits) {
   }
 }
 
+TEST(Vehicle, ATrajectoryBackReplacedEveryFrameBrakesAtOnce) {
+  // An escape from a person ahead: the vehicle flies +x at full speed, and every frame (0.1 s) is
+  // sent back to a point 1 m behind it, keeping its yaw. It must brake at once: at the limit it
+  // stops within 0.6 s and 0.09 m. (A profile that first flew on at speed before the turn would
+  // be replaced before the turn every time, and the vehicle would fly on at 0.3 m/s.)
+  const RobotParams r;
+  Vehicle veh(r, pose(0, 0, 1));
+  veh.setTrajectory({pose(10, 0, 1)});
+  for (int i = 0; i < 500 && veh.velocity_mps().x() < r.max_speed_mps - 1e-6; ++i) veh.step(0.02);
+  ASSERT_NEAR(veh.velocity_mps().x(), r.max_speed_mps, 1e-6);
+  const double x0 = veh.pose().position_m.x();
+  std::vector<Sample> all{{0.0, veh.state()}};
+  double t = 0.0;
+  for (int frame = 0; frame < 10; ++frame) {
+    const Vec3 p = veh.pose().position_m;
+    veh.setTrajectory({pose(p.x() - 1.0, p.y(), p.z(), veh.pose().yaw_rad)});
+    for (int i = 0; i < 5; ++i) {
+      veh.step(0.02);
+      t += 0.02;
+      all.push_back({t, veh.state()});
+    }
+  }
+  const double v0 = r.max_speed_mps;
+  const double braking_m = v0 * v0 / (2.0 * r.max_accel_mps2);
+  EXPECT_LT(veh.pose().position_m.x() - x0, 1.05 * braking_m);
+  EXPECT_LT(veh.velocity_mps().x(), 0.0) << "not on its way back after 1 s";
+  expectWithinLimits(all, r, 0.02);
+}
+
 TEST(Vehicle, DeterministicAndValidated) {
   const RobotParams r;
   Vehicle a(r, pose(0, 0, 1));

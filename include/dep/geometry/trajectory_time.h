@@ -118,7 +118,7 @@ class TrajectoryProfile {
   static TrajectoryProfile build(const RobotParams& robot, const MotionModelParams& model,
                                  const std::vector<Vec4>& nodes, double start_speed,
                                  const std::vector<int>& waypoint_nodes, bool arc_start = false,
-                                 bool* feasible = nullptr);
+                                 bool* feasible = nullptr, bool stop_at_first = false);
   // The turn-at-once start for a moving `start` (see the file comment); none if it does not fit.
   static std::optional<TrajectoryProfile> arcStart(const RobotParams& robot,
                                                    const MotionModelParams& model, double rho,
