@@ -413,7 +413,7 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
     PlanningResult r = planner->plan(request, stop);
     const double cpu_s = threadCpuTime_s() - cpu0;
     const double charged_s = charger.charge(cpu_s);
-    ex.plan_calls.push_back({sim.now_s(), replan, toString(r.status), cpu_s, charged_s});
+    ex.plan_calls.push_back({sim.now_s(), replan, toString(r.status), cpu_s, charged_s, r.stats});
     ++(replan ? ex.replans : ex.iterations);
     for (const auto& [name, value] : r.stats) ex.planner_stats[name].push_back(value);
     if (r.status == PlanningStatus::kComplete) {

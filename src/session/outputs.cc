@@ -218,11 +218,17 @@ std::string timingJson(const RunRecord& r) {
                         {"esdf", number(e.esdf_cpu_s)}};
   Json calls = Json::array();
   for (const PlanCallRecord& c : e.plan_calls) {
-    calls.push_back({{"time_s", number(c.time_s)},
-                     {"replan", c.replan},
-                     {"status", c.status},
-                     {"cpu_ms", number(c.cpu_s * 1e3)},
-                     {"charged_s", number(c.charged_s)}});
+    Json call = {{"time_s", number(c.time_s)},
+                 {"replan", c.replan},
+                 {"status", c.status},
+                 {"cpu_ms", number(c.cpu_s * 1e3)},
+                 {"charged_s", number(c.charged_s)}};
+    if (!c.stats.empty()) {
+      Json stats = Json::object();
+      for (const auto& [name, value] : c.stats) stats[name] = number(value);
+      call["stats"] = stats;
+    }
+    calls.push_back(call);
   }
   j["plan_calls"] = calls;
   return j.dump(2) + "\n";

@@ -48,6 +48,7 @@ struct PlanCallRecord {
   std::string status;      ///< toString(PlanningStatus)
   double cpu_s = 0.0;      ///< measured thread CPU time of plan() [s] (machine-dependent)
   double charged_s = 0.0;  ///< simulated time charged for it [s]
+  std::vector<std::pair<std::string, double>> stats;  ///< PlanningResult::stats of the call
 };
 
 /// Why a dynamic collision happened, judged with the simulator's truth (planners never see it).
