@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <numbers>
@@ -222,6 +223,144 @@ TEST(DepPlanner, TrajectoriesCutShortDoNotCountTowardsTermination) {
     without_new_nodes += planner.lastIteration().new_nodes == 0 ? 1 : 0;
   }
   EXPECT_GE(without_new_nodes, 10) << "sampling should have saturated";
+}
+
+TEST(DepPlanner, NodesThatNoLongerFitRetireAndComeBack) {
+  // A voxel at a node turns occupied (a door frame first seen through its open part): the node
+  // no longer fits the bare box, so it is out of use, never a candidate nor on a path. When the
+  // voxel is free again, it is back.
+  World w({Vec3(3, 4, 1.2)});
+  DepPlanner planner(noRefine());
+  planner.setup(w.context);
+  const Vec3 start(3, 4, 1.2);
+  const PlanningResult first = planner.plan(requestAt(start), {});
+  ASSERT_EQ(first.status, PlanningStatus::kTrajectory) << first.message;
+  const Roadmap& rm = planner.roadmap();
+  // The victim: the node nearest the first goal that lies 1-2 m from the start.
+  const Vec3 goal = first.trajectory.waypoints.back().position_m;
+  NodeId victim = -1;
+  double best = 1e9;
+  for (const RoadmapNode& n : rm.nodes()) {
+    const double from_start = (n.position_m - start).norm();
+    if (from_start < 1.0 || from_start > 2.0) continue;
+    if ((n.position_m - goal).norm() < best) {
+      best = (n.position_m - goal).norm();
+      victim = n.id;
+    }
+  }
+  ASSERT_GE(victim, 0);
+  const Vec3 at = rm.node(victim).position_m;
+  const VoxelIndex voxel = w.map.lattice().indexOf(at);
+  MapUpdate blocked;
+  ASSERT_TRUE(w.map.setState(voxel, VoxelState::kOccupied, blocked));
+  planner.mapUpdated(blocked);
+  w.esdf->recompute(w.map);
+
+  const PlanningResult second = planner.plan(requestAt(start, 0.0, 1.0), {});
+  ASSERT_EQ(second.status, PlanningStatus::kTrajectory) << second.message;
+  EXPECT_TRUE(planner.dead(victim));
+  PlannerData data;
+  planner.plannerData(data);
+  for (std::size_t c : data.candidates) EXPECT_NE(static_cast<NodeId>(c), victim);
+  for (const Pose& p : second.trajectory.waypoints) EXPECT_GT((p.position_m - at).norm(), 1e-6);
+  MapUpdate cleared;
+  ASSERT_TRUE(w.map.setState(voxel, VoxelState::kFree, cleared));
+  planner.mapUpdated(cleared);
+  w.esdf->recompute(w.map);
+  ASSERT_EQ(planner.plan(requestAt(start, 0.0, 2.0), {}).status, PlanningStatus::kTrajectory);
+  EXPECT_FALSE(planner.dead(victim));
+}
+
+TEST(DepPlanner, StepsOffASpotNoNodeCanBeReachedFrom) {
+  // The robot reached its goal and then saw a voxel of its own box as occupied (a fence top seen
+  // edge-on on the way in): no node can be reached from there. The planner steps back along the
+  // way it came to a spot whose bare box holds no occupied voxel, a few times in a row at most.
+  World w({Vec3(3, 4, 1.2)});
+  DepPlanner planner(noRefine());
+  planner.setup(w.context);
+  const PlanningResult first = planner.plan(requestAt(Vec3(3, 4, 1.2)), {});
+  ASSERT_EQ(first.status, PlanningStatus::kTrajectory) << first.message;
+  const std::vector<Pose>& path = first.trajectory.waypoints;
+  const Vec3 goal = path.back().position_m;
+  ASSERT_TRUE(w.map.setState(w.map.lattice().indexOf(goal), VoxelState::kOccupied));
+  w.esdf->recompute(w.map);
+  const Vec3 half = 0.5 * RobotParams{}.size_m;
+  const auto boxOccupied = [&](const Vec3& p) {
+    bool hit = false;
+    const VoxelBlockRange box =
+        VoxelBlockRange::covering(w.map.lattice(), Aabb{p - half, p + half});
+    for (std::int64_t k = 0; k < box.count(); ++k)
+      hit |= w.map.state(box.fromLinear(k)) == VoxelState::kOccupied;
+    return hit;
+  };
+  ASSERT_TRUE(boxOccupied(goal));
+  // The path flown, as a polyline from the goal back to the start.
+  const auto distanceToPath = [&](const Vec3& p) {
+    double best = 1e9;
+    for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+      const Vec3 a = path[i].position_m;
+      const Vec3 ab = path[i + 1].position_m - a;
+      const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      best = std::min(best, (a + t * ab - p).norm());
+    }
+    return best;
+  };
+  const PlanningResult step = planner.plan(requestAt(goal, 0.0, 1.0), {});
+  ASSERT_EQ(step.status, PlanningStatus::kTrajectory) << step.message;
+  ASSERT_EQ(step.trajectory.waypoints.size(), 2u);
+  const Vec3 out = step.trajectory.waypoints.back().position_m;
+  EXPECT_FALSE(boxOccupied(out));
+  EXPECT_LE((out - goal).norm(), 1.5 + 1e-9);
+  EXPECT_LT(distanceToPath(out), 1e-6) << "not back along the way it came";
+  // Held in place (the step was not flown), it tries twice more, then reports the dead end.
+  EXPECT_EQ(planner.plan(requestAt(goal, 0.0, 2.0), {}).status, PlanningStatus::kTrajectory);
+  EXPECT_EQ(planner.plan(requestAt(goal, 0.0, 3.0), {}).status, PlanningStatus::kTrajectory);
+  EXPECT_EQ(planner.plan(requestAt(goal, 0.0, 4.0), {}).status, PlanningStatus::kNoSafePath);
+}
+
+TEST(DepPlanner, GoalsKeepRoomAboveAFenceTop) {
+  // An occupied voxel just below a goal's margin-grown box (a fence top): the box itself is free,
+  // but within goal_vertical_extra_m of it, so the node is no goal any more; with the rule off
+  // it still is. The map changes behind the planners' backs, so gains stay as they were.
+  const auto goalsAfterFence = [](double extra, NodeId& fenced) {
+    World w({Vec3(3, 4, 1.2)});
+    DepParams p = noRefine();
+    p.goal_vertical_extra_m = extra;
+    DepPlanner planner(p);
+    planner.setup(w.context);
+    const Vec3 start(3, 4, 1.2);
+    EXPECT_EQ(planner.plan(requestAt(start), {}).status, PlanningStatus::kTrajectory);
+    PlannerData data;
+    planner.plannerData(data);
+    const double res = w.map.resolution();
+    const double below = 0.5 * RobotParams{}.size_m.z() + w.collision->params().safety_margin_m;
+    fenced = -1;
+    for (std::size_t c : data.candidates) {
+      const Vec3 q = data.nodes[c].position_m;
+      const double bottom = q.z() - below;
+      // The voxel under the one holding the box's bottom face, if it reaches into the extra.
+      const double top = std::floor(bottom / res) * res;
+      if (bottom - top > 0.08 || bottom - top < 0.01) continue;
+      const VoxelIndex v = w.map.lattice().indexOf(Vec3(q.x(), q.y(), top - 0.5 * res));
+      if (w.map.state(v) != VoxelState::kFree) continue;
+      w.map.setState(v, VoxelState::kOccupied);
+      EXPECT_TRUE(w.collision->isFree(q));
+      fenced = static_cast<NodeId>(c);
+      break;
+    }
+    EXPECT_GE(fenced, 0) << "no candidate with a free voxel under its box";
+    EXPECT_EQ(planner.plan(requestAt(start, 0.0, 1.0), {}).status, PlanningStatus::kTrajectory);
+    planner.plannerData(data);
+    return data.candidates;
+  };
+  NodeId fenced_on = -1;
+  NodeId fenced_off = -1;
+  const std::vector<std::size_t> on = goalsAfterFence(0.1, fenced_on);
+  const std::vector<std::size_t> off = goalsAfterFence(0.0, fenced_off);
+  ASSERT_GE(fenced_on, 0);
+  EXPECT_EQ(std::count(on.begin(), on.end(), static_cast<std::size_t>(fenced_on)), 0);
+  ASSERT_EQ(fenced_off, fenced_on) << "the two planners should be built alike";
+  EXPECT_EQ(std::count(off.begin(), off.end(), static_cast<std::size_t>(fenced_off)), 1);
 }
 
 TEST(DepPlanner, ReplanAvoidsPredictedObstacleWithoutSamplingOrEvaluating) {

@@ -49,6 +49,7 @@ void visit(DepParams& p, const FieldVisitor& v) {
   v.real("low_yield_ratio", p.low_yield_ratio);
   v.real("low_yield_fraction", p.low_yield_fraction);
   v.real("low_yield_radius_m", p.low_yield_radius_m);
+  v.real("goal_vertical_extra_m", p.goal_vertical_extra_m);
   v.flag("refine", p.refine);
   v.real("optimizer.weight_time", p.optimizer.weight_time);
   v.real("optimizer.weight_distance", p.optimizer.weight_distance);
@@ -136,7 +137,8 @@ void DepParams::validate(const std::string& prefix) const {
                       "must be >= 1, got " + std::to_string(termination_iterations));
   for (const auto& [name, value] : {std::pair{"low_yield_ratio", low_yield_ratio},
                                     {"low_yield_fraction", low_yield_fraction},
-                                    {"low_yield_radius_m", low_yield_radius_m}}) {
+                                    {"low_yield_radius_m", low_yield_radius_m},
+                                    {"goal_vertical_extra_m", goal_vertical_extra_m}}) {
     requireFinite(value, f + name);
     if (value < 0.0) throw ConfigError(f + name, "must be >= 0, got " + text(value));
   }

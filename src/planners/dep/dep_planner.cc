@@ -60,6 +60,15 @@ void DepPlanner::setup(const PlanningContext& context) {
   tight_ = std::make_unique<CollisionChecker>(
       *context.map, context.robot,
       CollisionParams{0.0, context.collision->params().vertical_extra_m}, context.esdf);
+  // Goals: the bare box sideways (a goal in a passage only the bare box fits is fine), the
+  // margin plus goal_vertical_extra_m above and below.
+  const CollisionParams& cp = context.collision->params();
+  RobotParams goal_robot = context.robot;
+  goal_robot.size_m.z() += 2.0 * cp.safety_margin_m;
+  goal_ = std::make_unique<CollisionChecker>(
+      *context.map, goal_robot,
+      CollisionParams{0.0, std::max(cp.vertical_extra_m, params_.goal_vertical_extra_m)},
+      context.esdf);
   if (context.esdf != nullptr && params_.refine) {
     optimizer_ =
         std::make_unique<TrajectoryOptimizer>(*context.collision, *context.esdf, context.robot,
@@ -74,6 +83,7 @@ void DepPlanner::clear() {
   gain_.reset();
   optimizer_.reset();
   tight_.reset();
+  goal_.reset();
   edge_state_.clear();
   zeroed_.clear();
   dead_.clear();
@@ -88,6 +98,7 @@ void DepPlanner::clear() {
   iterations_without_new_nodes_ = 0;
   outing_ = {};
   low_yield_goals_ = 0;
+  unsticks_ = 0;
   flew_since_last_plan_ = true;
   people_seen_ = false;
   trace_.clear();
@@ -98,6 +109,15 @@ void DepPlanner::clear() {
 
 bool DepPlanner::zeroed(NodeId id) const {
   return roadmap_.contains(id) && zeroed_[static_cast<std::size_t>(id)] != 0;
+}
+
+bool DepPlanner::goalAllowed(NodeId id) const {
+  return !zeroed_[static_cast<std::size_t>(id)] &&
+         (params_.goal_vertical_extra_m <= 0.0 || goal_->isFree(roadmap_.node(id).position_m));
+}
+
+bool DepPlanner::dead(NodeId id) const {
+  return roadmap_.contains(id) && dead_[static_cast<std::size_t>(id)] != 0;
 }
 
 void DepPlanner::mapUpdated(const MapUpdate& update) {
@@ -679,6 +699,87 @@ void DepPlanner::updateGains(const ShortestPathTree& tree, double now_s,
   }
 }
 
+std::optional<Vec3> DepPlanner::unstick(const PlanningRequest& request) const {
+  // The robot stands where no node can be reached even with the bare box: typically over a wall
+  // or fence whose top it saw edge-on on the way in and now sees as occupied. It steps to a spot
+  // whose bare box holds no occupied voxel and whose centre line crosses none (voxels inside its
+  // present box aside: it is already there):
+  //  1. back along the path it came by, up to 1.5 m, the nearest spot the map knows to be free;
+  //  2. else in one of the 26 lattice directions, up to 1 m: the nearest known-free spot, or if
+  //     there is none, the one with the fewest unknown voxels (the camera never saw straight up
+  //     or down). Ties go to the spot farthest from obstacles.
+  const Vec3 robot = request.current.position_m;
+  const OccupancyMap& map = *context_.map;
+  const ObstaclePredictor* obstacles = context_.obstacles;
+  const bool dynamic = obstacles != nullptr && !obstacles->obstacles().empty();
+  const double v = context_.robot.max_speed_mps;
+  const Vec3 half = tight_->halfExtent_m();
+  const Aabb here{robot - half, robot + half};
+  // Unknown voxels in the bare box at p, or -1 if p is out of bounds, the box holds an occupied
+  // voxel, the centre line crosses one, or the step is threatened by a tracked obstacle.
+  const auto unknownAt = [&](const Vec3& p) {
+    if (!map.bounds().contains(p)) return -1;
+    const VoxelBlockRange box = VoxelBlockRange::covering(map.lattice(), Aabb{p - half, p + half});
+    int unknown = 0;
+    for (int z = box.min.z(); z < box.min.z() + box.dims.z(); ++z)
+      for (int y = box.min.y(); y < box.min.y() + box.dims.y(); ++y)
+        for (int x = box.min.x(); x < box.min.x() + box.dims.x(); ++x) {
+          const VoxelState st = map.state(VoxelIndex(x, y, z));
+          if (st == VoxelState::kOccupied) return -1;
+          unknown += st == VoxelState::kUnknown ? 1 : 0;
+        }
+    bool clear = true;
+    traverseSegment(map.lattice(), robot, p, [&](const VoxelIndex& voxel) {
+      clear =
+          map.state(voxel) != VoxelState::kOccupied || here.contains(map.lattice().center(voxel));
+      return clear;
+    });
+    if (!clear) return -1;
+    const double d = (p - robot).norm();
+    if (dynamic &&
+        segmentThreatened(*obstacles, robot, p, request.time_s, request.time_s + d / v,
+                          request.time_s, context_.collision->halfExtent_m(), params_.threat))
+      return -1;
+    return unknown;
+  };
+  // 1. Back along the last path, if it ended where the robot is.
+  double walked = 0.0;
+  const bool came_by_it = !last_path_m_.empty() && (last_path_m_.back() - robot).norm() < 0.3;
+  for (std::size_t i = last_path_m_.size(); came_by_it && i >= 2 && walked < 1.5; --i) {
+    const Vec3 a = last_path_m_[i - 1];
+    const Vec3 b = last_path_m_[i - 2];
+    const double len = (b - a).norm();
+    for (double t = 0.1; t <= len && walked + t <= 1.5 + 1e-9; t += 0.1) {
+      const Vec3 p = a + (b - a) * (t / len);
+      if ((p - robot).norm() > 0.05 && unknownAt(p) == 0) return p;
+    }
+    walked += len;
+  }
+  // 2. The 26 lattice directions.
+  std::optional<Vec3> best;
+  int best_unknown = 0;
+  double best_clearance = 0.0;
+  for (int step = 1; step <= 10; ++step) {
+    const double d = 0.1 * step;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          if (dx == 0 && dy == 0 && dz == 0) continue;
+          const Vec3 p = robot + Vec3(dx, dy, dz).normalized() * d;
+          const int unknown = unknownAt(p);
+          if (unknown < 0 || (best && unknown > best_unknown)) continue;
+          const double clearance = context_.esdf != nullptr ? context_.esdf->distance(p) : 0.0;
+          if (!best || unknown < best_unknown || clearance > best_clearance) {
+            best = p;
+            best_unknown = unknown;
+            best_clearance = clearance;
+          }
+        }
+    if (best && best_unknown == 0) break;  // a known-free spot: nothing farther can beat it
+  }
+  return best;
+}
+
 int DepPlanner::bridge(const ShortestPathTree& tree) {
   // Nothing worth a trip is reachable, yet nodes with a high gain lie beyond the reachable part:
   // the robot may be cut off, e.g. in a room whose door nodes stopped fitting. Join reachable
@@ -686,8 +787,8 @@ int DepPlanner::bridge(const ShortestPathTree& tree) {
   // condition: these are transit edges), before anyone calls the exploration complete.
   bool beyond = false;
   for (const RoadmapNode& n : roadmap_.nodes()) {
-    if (!tree.reachable(n.id) && !zeroed_[static_cast<std::size_t>(n.id)] &&
-        !dead_[static_cast<std::size_t>(n.id)] && n.gain >= params_.min_goal_gain) {
+    if (!tree.reachable(n.id) && !dead_[static_cast<std::size_t>(n.id)] &&
+        n.gain >= params_.min_goal_gain && goalAllowed(n.id)) {
       beyond = true;
       break;
     }
@@ -820,6 +921,7 @@ PlanningResult DepPlanner::finish(const PlanningRequest& request, Candidate best
   last_path_m_.clear();
   for (const Pose& p : path) last_path_m_.push_back(p.position_m);
   flew_since_last_plan_ = true;
+  unsticks_ = 0;
   r.stats.emplace_back("new_nodes", stats_.new_nodes);
   r.stats.emplace_back("nodes", static_cast<double>(roadmap_.nodeCount()));
   r.stats.emplace_back("gain_evaluations", stats_.evaluated);
@@ -848,6 +950,20 @@ PlanningResult DepPlanner::plan(const PlanningRequest& request, const Terminatio
   if (!ready_) throw std::logic_error("DepPlanner::plan before setup()");
   stats_ = {};
   if (request.replan) return replan(request);
+  PlanningResult r = explore(request, stop);
+  // Every iteration's view of what is left, for timing.json's per-call record.
+  r.stats.emplace_back("max_gain", stats_.max_gain);
+  r.stats.emplace_back("reachable", stats_.reachable);
+  r.stats.emplace_back("known_voxels", static_cast<double>(context_.map->knownCount()));
+  if (stats_.judged) {
+    r.stats.emplace_back("outing_gain", stats_.outing_gain);
+    r.stats.emplace_back("outing_revealed", stats_.outing_revealed);
+  }
+  return r;
+}
+
+PlanningResult DepPlanner::explore(const PlanningRequest& request,
+                                   const TerminationCondition& stop) {
   PlanningResult r;
   if (!context_.map->bounds().contains(request.current.position_m)) {
     r.status = PlanningStatus::kInvalidStart;
@@ -861,6 +977,9 @@ PlanningResult DepPlanner::plan(const PlanningRequest& request, const Terminatio
       outing_.active && (request.current.position_m - outing_.goal_m).norm() < 0.3;
   if (reached_goal) {
     const auto revealed = static_cast<double>(known - outing_.known);
+    stats_.judged = true;
+    stats_.outing_gain = outing_.gain;
+    stats_.outing_revealed = revealed;
     const bool low = revealed < params_.low_yield_ratio * outing_.gain &&
                      revealed < params_.low_yield_fraction * static_cast<double>(outing_.known);
     if (low) {
@@ -902,8 +1021,7 @@ PlanningResult DepPlanner::plan(const PlanningRequest& request, const Terminatio
   const auto reachableMaxGain = [&](const ShortestPathTree& t) {
     double best = 0.0;
     for (const RoadmapNode& n : roadmap_.nodes()) {
-      if (t.reachable(n.id) && !zeroed_[static_cast<std::size_t>(n.id)])
-        best = std::max(best, n.gain);
+      if (t.reachable(n.id) && n.gain > best && goalAllowed(n.id)) best = n.gain;
     }
     return best;
   };
@@ -937,6 +1055,25 @@ PlanningResult DepPlanner::plan(const PlanningRequest& request, const Terminatio
     }
   }
   if (tree.size() == 0) {
+    if (roadmap_.nodeCount() != 0 && unsticks_ < kMaxUnsticks &&
+        sources(request.current.position_m, request.time_s, true, false).empty()) {
+      if (std::optional<Vec3> out = unstick(request)) {
+        r.status = PlanningStatus::kTrajectory;
+        r.trajectory.waypoints = {request.current, Pose{*out, request.current.yaw_rad}};
+        r.trajectory.expected_time_s = estimateTrajectoryTime_s(
+            request.current, {r.trajectory.waypoints.back()}, context_.robot, params_.motion);
+        r.message = "stepped off a spot no roadmap node can be reached from";
+        r.stats.emplace_back("unstick", 1.0);
+        ++unsticks_;
+        char line[120];
+        std::snprintf(line, sizeof(line), "dep: no node reachable; stepping to (%.2f, %.2f, %.2f)",
+                      out->x(), out->y(), out->z());
+        context_.log.debug(line);
+        last_path_m_ = {request.current.position_m, *out};
+        outing_.active = false;
+        return r;
+      }
+    }
     r.status =
         roadmap_.nodeCount() == 0 ? PlanningStatus::kNoProgress : PlanningStatus::kNoSafePath;
     r.message = "no roadmap node can be reached from the robot";
@@ -960,8 +1097,7 @@ PlanningResult DepPlanner::plan(const PlanningRequest& request, const Terminatio
   std::vector<Candidate> candidates;
   last_candidates_.clear();
   for (const RoadmapNode& n : roadmap_.nodes()) {
-    if (!tree.reachable(n.id) || zeroed_[static_cast<std::size_t>(n.id)] || n.gain < threshold)
-      continue;
+    if (!tree.reachable(n.id) || n.gain < threshold || !goalAllowed(n.id)) continue;
     last_candidates_.push_back(n.id);
     candidates.push_back(makeCandidate(tree, n.id, request.current));
   }
@@ -993,7 +1129,20 @@ PlanningResult DepPlanner::plan(const PlanningRequest& request, const Terminatio
   if (context_.obstacles != nullptr && !context_.obstacles->obstacles().empty())
     return evade(request, tree);
   if (!candidates.empty()) {
-    // Goals are left but every way there fails the check of the flown profile: not complete.
+    // Goals are left but every way there fails the check of the flown profile, typically where it
+    // blends a corner next to a voxel not known free: fly the best path up to its last waypoint
+    // before the failure. The vehicle stops there, and from rest it takes the corner on the
+    // polyline (or sees the voxel in the meantime).
+    Candidate& best = candidates.front();
+    for (std::size_t n = best.waypoints.size() - 1; n >= 2; --n) {
+      std::vector<Pose> prefix(best.waypoints.begin(),
+                               best.waypoints.begin() + static_cast<std::ptrdiff_t>(n));
+      if (threatened(prefix, request)) continue;
+      best.waypoints = std::move(prefix);
+      context_.log.debug("dep: flying the best path up to waypoint " + std::to_string(n - 1) +
+                         " of " + std::to_string(candidates.front().nodes.size()));
+      return finish(request, std::move(best), false);
+    }
     r.status = PlanningStatus::kNoSafePath;
     r.message = "every candidate path's flown profile leaves known free space";
     return r;
@@ -1015,15 +1164,13 @@ PlanningResult DepPlanner::replan(const PlanningRequest& request) {
   if (tree.size() == 0) return evade(request, tree);
   double max_gain = 0.0;
   for (const RoadmapNode& n : roadmap_.nodes()) {
-    if (tree.reachable(n.id) && !zeroed_[static_cast<std::size_t>(n.id)])
-      max_gain = std::max(max_gain, n.gain);
+    if (tree.reachable(n.id) && n.gain > max_gain && goalAllowed(n.id)) max_gain = n.gain;
   }
   std::vector<Candidate> candidates;
   if (max_gain >= params_.min_goal_gain) {
     const double threshold = std::max(params_.lambda_replan * max_gain, params_.min_goal_gain);
     for (const RoadmapNode& n : roadmap_.nodes()) {
-      if (!tree.reachable(n.id) || zeroed_[static_cast<std::size_t>(n.id)] || n.gain < threshold)
-        continue;
+      if (!tree.reachable(n.id) || n.gain < threshold || !goalAllowed(n.id)) continue;
       candidates.push_back(makeCandidate(tree, n.id, request.current));
     }
   }

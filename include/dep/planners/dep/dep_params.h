@@ -119,6 +119,11 @@ struct DepParams {
   double low_yield_ratio = 0.1;
   double low_yield_fraction = 0.005;  ///< default 0.005 (0.5 %)
   double low_yield_radius_m = 1.0;    ///< default 1.0 m (nodes that close share the view)
+  /// A goal needs this much room beyond the safety margin above and below the bare robot box,
+  /// free of occupied voxels (as CollisionParams::vertical_extra_m, for goals only; sideways the
+  /// bare box is enough) [m], default 0.1; 0 turns it off. A goal just over a wall or fence top
+  /// seen edge-on sits in the top's voxel, which the map often calls free.
+  double goal_vertical_extra_m = 0.1;
 
   // --- ESDF-based refinement (Eq. 4-5) ---
   bool refine = true;                   ///< run the refinement, default on

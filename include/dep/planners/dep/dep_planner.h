@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <unordered_set>
 #include <vector>
@@ -21,17 +22,20 @@ namespace dep {
 
 /// Figures of the last plan() call, for tests, metrics and docs.
 struct DepIterationStats {
-  int new_nodes = 0;        ///< nodes added by sampling
-  int new_edges = 0;        ///< edges added by connection
-  int evaluated = 0;        ///< gain evaluations run
-  int zeroed = 0;           ///< nodes set to zero by the update rule
-  int candidates = 0;       ///< goal candidates (Eq. 2)
-  int reachable = 0;        ///< nodes reachable from the robot
-  int edges_rechecked = 0;  ///< edges re-checked against the map during the search
-  double max_gain = 0.0;    ///< the largest reachable gain
-  bool refined = false;     ///< the ESDF refinement ran and improved the path
-  bool tight = false;       ///< the path needs the bare robot box (no safety margin) somewhere
-  bool low_yield = false;   ///< the trajectory just finished fell short (the low-yield rule)
+  int new_nodes = 0;             ///< nodes added by sampling
+  int new_edges = 0;             ///< edges added by connection
+  int evaluated = 0;             ///< gain evaluations run
+  int zeroed = 0;                ///< nodes set to zero by the update rule
+  int candidates = 0;            ///< goal candidates (Eq. 2)
+  int reachable = 0;             ///< nodes reachable from the robot
+  int edges_rechecked = 0;       ///< edges re-checked against the map during the search
+  double max_gain = 0.0;         ///< the largest reachable gain
+  bool refined = false;          ///< the ESDF refinement ran and improved the path
+  bool tight = false;            ///< the path needs the bare robot box (no safety margin) somewhere
+  bool low_yield = false;        ///< the trajectory just finished fell short (the low-yield rule)
+  bool judged = false;           ///< the trajectory just finished was judged (reached its goal)
+  double outing_gain = 0.0;      ///< the path gain it was chosen for
+  double outing_revealed = 0.0;  ///< voxels it made known
 };
 
 /// DEP behind the ExplorationPlanner interface. One plan() call is one iteration of the paper's
@@ -67,6 +71,8 @@ class DepPlanner final : public ExplorationPlanner {
   [[nodiscard]] const DepIterationStats& lastIteration() const { return stats_; }
   /// True if the update rule has permanently zeroed node `id`.
   [[nodiscard]] bool zeroed(NodeId id) const;
+  /// True if node `id` no longer fits the bare robot box and is out of use with its edges.
+  [[nodiscard]] bool dead(NodeId id) const;
   /// Trajectories flown to their goal that revealed little so far (the low-yield rule).
   [[nodiscard]] int lowYieldGoals() const { return low_yield_goals_; }
   /// True once the obstacle predictor has reported a confirmed track (people pricing is on).
@@ -103,8 +109,12 @@ class DepPlanner final : public ExplorationPlanner {
   int grow(const Vec3& robot_m, const TerminationCondition& stop, std::vector<NodeId>& added);
   NodeId addNode(const Vec3& p);
   [[nodiscard]] bool liveNodeWithin(const Vec3& p, double radius_m) const;
+  // Not zeroed, and room above and below for a goal (goal_vertical_extra_m).
+  [[nodiscard]] bool goalAllowed(NodeId id) const;
   void buryNodes();
   int bridge(const ShortestPathTree& tree);
+  // A short step to where the bare box fits, when no node can be reached (see docs/dep-planner.md).
+  [[nodiscard]] std::optional<Vec3> unstick(const PlanningRequest& request) const;
   int sampleStage(const Aabb& region, const TerminationCondition& stop, std::vector<NodeId>& added);
   int gapFill(const Aabb& local, std::vector<NodeId>& added);
   // Over-head nodes wherever the layer just over people's heads is free (see headFill).
@@ -130,6 +140,7 @@ class DepPlanner final : public ExplorationPlanner {
                                 const PlanningRequest& request) const;
   [[nodiscard]] TrajectoryProfile flownProfile(const std::vector<Pose>& waypoints,
                                                const PlanningRequest& request) const;
+  PlanningResult explore(const PlanningRequest& request, const TerminationCondition& stop);
   PlanningResult replan(const PlanningRequest& request);
   PlanningResult evade(const PlanningRequest& request, const ShortestPathTree& tree);
   PlanningResult finish(const PlanningRequest& request, Candidate best, bool goal = true);
@@ -149,6 +160,7 @@ class DepPlanner final : public ExplorationPlanner {
   Roadmap roadmap_;
   std::unique_ptr<GainEvaluator> gain_;
   std::unique_ptr<TrajectoryOptimizer> optimizer_;
+  std::unique_ptr<CollisionChecker> goal_;          // goals: the margin plus goal_vertical_extra_m
   std::unique_ptr<CollisionChecker> tight_;         // no safety margin (the vertical extra is kept)
   std::vector<std::vector<EdgeState>> edge_state_;  // parallel to roadmap_.neighbours(id)
   std::vector<char> zeroed_;                        // per node
@@ -182,6 +194,10 @@ class DepPlanner final : public ExplorationPlanner {
   int low_yield_goals_ = 0;
   bool flew_since_last_plan_ = true;  // a trajectory was returned since the last plan()
   DepIterationStats stats_;
+  // Steps off unreachable spots since the last trajectory to a goal (see unstick); a few in a row
+  // at most, so a robot that cannot get out is reported, not walked around blind.
+  static constexpr int kMaxUnsticks = 3;
+  int unsticks_ = 0;
 };
 
 }  // namespace dep
