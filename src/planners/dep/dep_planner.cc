@@ -715,34 +715,21 @@ std::optional<Vec3> DepPlanner::unstick(const PlanningRequest& request) const {
   const double v = context_.robot.max_speed_mps;
   const Vec3 half = tight_->halfExtent_m();
   const Aabb here{robot - half, robot + half};
-  // Unknown voxels in the bare box at p, or -1 if p is out of bounds, the box holds an occupied
-  // voxel, the centre line crosses one, or the step is threatened by a tracked obstacle.
-  const auto unknownAt = [&](const Vec3& p) {
-    if (!map.bounds().contains(p)) return -1;
-    const VoxelBlockRange box = VoxelBlockRange::covering(map.lattice(), Aabb{p - half, p + half});
-    int unknown = 0;
-    for (int z = box.min.z(); z < box.min.z() + box.dims.z(); ++z)
-      for (int y = box.min.y(); y < box.min.y() + box.dims.y(); ++y)
-        for (int x = box.min.x(); x < box.min.x() + box.dims.x(); ++x) {
-          const VoxelState st = map.state(VoxelIndex(x, y, z));
-          if (st == VoxelState::kOccupied) return -1;
-          unknown += st == VoxelState::kUnknown ? 1 : 0;
-        }
+  // The way there: the centre line crosses no occupied voxel outside the present box, and no
+  // tracked obstacle threatens the step.
+  const auto stepClear = [&](const Vec3& p) {
     bool clear = true;
     traverseSegment(map.lattice(), robot, p, [&](const VoxelIndex& voxel) {
       clear =
           map.state(voxel) != VoxelState::kOccupied || here.contains(map.lattice().center(voxel));
       return clear;
     });
-    if (!clear) return -1;
-    const double d = (p - robot).norm();
-    if (dynamic &&
-        segmentThreatened(*obstacles, robot, p, request.time_s, request.time_s + d / v,
-                          request.time_s, context_.collision->halfExtent_m(), params_.threat))
-      return -1;
-    return unknown;
+    return clear &&
+           !(dynamic && segmentThreatened(*obstacles, robot, p, request.time_s,
+                                          request.time_s + (p - robot).norm() / v, request.time_s,
+                                          context_.collision->halfExtent_m(), params_.threat));
   };
-  // 1. Back along the last path, if it ended where the robot is.
+  // 1. Back along the last path, if it ended where the robot is: the nearest known-free spot.
   double walked = 0.0;
   const bool came_by_it = !last_path_m_.empty() && (last_path_m_.back() - robot).norm() < 0.3;
   for (std::size_t i = last_path_m_.size(); came_by_it && i >= 2 && walked < 1.5; --i) {
@@ -751,10 +738,25 @@ std::optional<Vec3> DepPlanner::unstick(const PlanningRequest& request) const {
     const double len = (b - a).norm();
     for (double t = 0.1; t <= len && walked + t <= 1.5 + 1e-9; t += 0.1) {
       const Vec3 p = a + (b - a) * (t / len);
-      if ((p - robot).norm() > 0.05 && unknownAt(p) == 0) return p;
+      if ((p - robot).norm() > 0.05 && map.bounds().contains(p) && tight_->isFree(p) &&
+          stepClear(p))
+        return p;
     }
     walked += len;
   }
+  // Unknown voxels in the bare box at p, or -1 if p is out of bounds or the box holds an
+  // occupied voxel.
+  const auto unknownAt = [&](const Vec3& p) {
+    if (!map.bounds().contains(p)) return -1;
+    const VoxelBlockRange box = VoxelBlockRange::covering(map.lattice(), Aabb{p - half, p + half});
+    int unknown = 0;
+    for (std::int64_t k = 0; k < box.count(); ++k) {
+      const VoxelState st = map.state(box.fromLinear(k));
+      if (st == VoxelState::kOccupied) return -1;
+      unknown += st == VoxelState::kUnknown ? 1 : 0;
+    }
+    return unknown;
+  };
   // 2. The 26 lattice directions.
   std::optional<Vec3> best;
   int best_unknown = 0;
@@ -767,7 +769,7 @@ std::optional<Vec3> DepPlanner::unstick(const PlanningRequest& request) const {
           if (dx == 0 && dy == 0 && dz == 0) continue;
           const Vec3 p = robot + Vec3(dx, dy, dz).normalized() * d;
           const int unknown = unknownAt(p);
-          if (unknown < 0 || (best && unknown > best_unknown)) continue;
+          if (unknown < 0 || (best && unknown > best_unknown) || !stepClear(p)) continue;
           const double clearance = context_.esdf != nullptr ? context_.esdf->distance(p) : 0.0;
           if (!best || unknown < best_unknown || clearance > best_clearance) {
             best = p;
@@ -1140,7 +1142,7 @@ PlanningResult DepPlanner::explore(const PlanningRequest& request,
       if (threatened(prefix, request)) continue;
       best.waypoints = std::move(prefix);
       context_.log.debug("dep: flying the best path up to waypoint " + std::to_string(n - 1) +
-                         " of " + std::to_string(candidates.front().nodes.size()));
+                         " of " + std::to_string(candidates.front().waypoints.size() - 1));
       return finish(request, std::move(best), false);
     }
     r.status = PlanningStatus::kNoSafePath;
