@@ -15,6 +15,7 @@
 #include "dep/geometry/dda.h"
 #include "dep/map/esdf.h"
 #include "dep/map/occupancy_map.h"
+#include "dep/map/reachable_census.h"
 
 namespace dep {
 namespace {
@@ -168,6 +169,21 @@ void BM_EsdfFullRecompute40x30x3(benchmark::State& state) {
   for (auto _ : state) esdf.recompute(map);
 }
 BENCHMARK(BM_EsdfFullRecompute40x30x3)->Unit(benchmark::kMillisecond);
+
+// DEP's stop check runs this once per planning iteration: 40 x 30 x 3 m is 450,000 voxels, the
+// size of the office scenario's grid.
+void BM_ReachableCensus40x30x3(benchmark::State& state) {
+  const CameraModel camera{CameraParams{}};
+  OccupancyMap map(OccupancyMapParams{}, Aabb(Vec3(0.0, 0.0, 0.0), Vec3(40.0, 30.0, 3.0)));
+  for (const DepthImage& frame : hallFrames(camera)) map.integrate(frame, camera);
+  const Vec3 robot(20.0, 15.0, 1.5);
+  const Vec3 half(0.2, 0.2, 0.15);
+  CensusScratch scratch;  // as the planner keeps it
+  if (!censusReachable(map, robot, half, scratch).valid)
+    state.SkipWithError("no free voxel at the robot");
+  for (auto _ : state) benchmark::DoNotOptimize(censusReachable(map, robot, half, scratch));
+}
+BENCHMARK(BM_ReachableCensus40x30x3)->Unit(benchmark::kMillisecond);
 
 // Dense vs hashed storage: the same per-frame free-space ray set (rays to each distinct end
 // voxel of a 640x480 frame) applied as log-odds updates to a dense array (with a stamp array for

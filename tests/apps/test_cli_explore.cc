@@ -117,6 +117,14 @@ TEST(CliExplore, WritesEveryOutputWithTheMetricsFields) {
   EXPECT_TRUE(t["compute_time_s"].is_number());
   EXPECT_EQ(t["plan_calls"].size(),
             j["iterations"].get<std::size_t>() + j["replans"].get<std::size_t>());
+  // Every DEP iteration records what it saw (docs/explore.md), so stop rules can be replayed.
+  for (const auto& call : t["plan_calls"]) {
+    if (call["replan"].get<bool>()) continue;
+    ASSERT_TRUE(call.contains("stats")) << call.dump();
+    for (const char* k : {"max_gain", "reachable", "known_voxels", "region", "region_unknown"})
+      EXPECT_TRUE(call["stats"].contains(k)) << k << " in " << call.dump();
+    EXPECT_LE(call["stats"]["region_unknown"].get<double>(), call["stats"]["region"].get<double>());
+  }
   EXPECT_EQ(dep::readFile(out / "roadmap.png").substr(1, 3), "PNG");
   EXPECT_EQ(dep::readFile(out / "coverage.csv").rfind("time_s,coverage,explored_volume_m3", 0), 0u);
 

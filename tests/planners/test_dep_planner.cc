@@ -15,6 +15,7 @@
 #include "dep/geometry/trajectory_time.h"
 #include "dep/map/esdf.h"
 #include "dep/map/occupancy_map.h"
+#include "dep/map/reachable_census.h"
 #include "dep/planners/dep/dep_planner.h"
 #include "dep/planning/collision_checker.h"
 #include "dep/planning/gain_evaluator.h"
@@ -173,6 +174,37 @@ TEST(DepPlanner, CompleteWhenNothingIsUnknown) {
   planner.setup(w.context);
   const PlanningResult r = planner.plan(requestAt(Vec3(6, 4, 1.5)), {});
   EXPECT_EQ(r.status, PlanningStatus::kComplete) << r.message;
+}
+
+TEST(DepPlanner, CompletesWhenLittleOfTheReachableSpaceIsUnknown) {
+  // Everything known but a 1.2 x 1.2 x 0.8 m pocket of open space (144 voxels, 0.4 % of the
+  // 12 x 8 x 3 m hall) that the robot at the hall's centre sees into.
+  World w({Vec3(6, 4, 1.5)}, 100.0);
+  const VoxelIndex lo = w.map.lattice().indexOf(Vec3(3.1, 3.5, 1.1));
+  for (int x = 0; x < 6; ++x)
+    for (int y = 0; y < 6; ++y)
+      for (int z = 0; z < 4; ++z) w.map.setState(lo + VoxelIndex(x, y, z), VoxelState::kUnknown);
+  w.esdf->recompute(w.map);
+  const ReachableCensus census = censusReachable(w.map, Vec3(6, 4, 1.5), Vec3(0.2, 0.2, 0.15));
+  ASSERT_TRUE(census.valid);
+  ASSERT_EQ(census.unknown, 6 * 6 * 4);
+  const double known = census.knownFraction();
+  const auto planAt = [&](double fraction) {
+    DepParams p = noRefine();
+    p.min_goal_gain = 1.0;
+    p.complete_known_fraction = fraction;
+    DepPlanner planner(p);
+    planner.setup(w.context);
+    return planner.plan(requestAt(Vec3(6, 4, 1.5)), {});
+  };
+  // Off, or asking for more than is known: the pocket is worth a trip.
+  for (const double fraction : {0.0, 0.5 * (known + 1.0)}) {
+    const PlanningResult r = planAt(fraction);
+    EXPECT_EQ(r.status, PlanningStatus::kTrajectory) << fraction << ": " << r.message;
+  }
+  const PlanningResult r = planAt(known - 1e-6);
+  EXPECT_EQ(r.status, PlanningStatus::kComplete) << r.message;
+  EXPECT_NE(r.message.find("144 voxels left"), std::string::npos) << r.message;
 }
 
 // Completion after 3 iterations without a new node; every node with any gain is a goal.
@@ -597,6 +629,19 @@ TEST(DepPlanner, ParamsRoundTripAndErrorsNameTheField) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("dep.evade.vertical_gap_m"), std::string::npos)
         << e.what();
+  }
+  p.complete_known_fraction = 0.97;
+  EXPECT_DOUBLE_EQ(DepParams::fromParams(p.toParams()).complete_known_fraction, 0.97);
+  for (const char* value : {"-0.01", "1.5", "nan"}) {
+    ParamSet open;
+    open.set("complete_known_fraction", value);
+    try {
+      (void)DepParams::fromParams(open);
+      FAIL() << value;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("complete_known_fraction"), std::string::npos)
+          << e.what();
+    }
   }
 }
 

@@ -49,6 +49,7 @@ void visit(DepParams& p, const FieldVisitor& v) {
   v.real("low_yield_ratio", p.low_yield_ratio);
   v.real("low_yield_fraction", p.low_yield_fraction);
   v.real("low_yield_radius_m", p.low_yield_radius_m);
+  v.real("complete_known_fraction", p.complete_known_fraction);
   v.real("goal_vertical_extra_m", p.goal_vertical_extra_m);
   v.flag("refine", p.refine);
   v.real("optimizer.weight_time", p.optimizer.weight_time);
@@ -142,6 +143,10 @@ void DepParams::validate(const std::string& prefix) const {
     requireFinite(value, f + name);
     if (value < 0.0) throw ConfigError(f + name, "must be >= 0, got " + text(value));
   }
+  requireFinite(complete_known_fraction, f + "complete_known_fraction");
+  if (!(complete_known_fraction >= 0.0 && complete_known_fraction <= 1.0))
+    throw ConfigError(f + "complete_known_fraction",
+                      "must be in [0, 1], got " + text(complete_known_fraction));
   optimizer.validate(f + "optimizer");
   threat.validate(f + "threat");
   requirePositive(evade_radius_m, f + "evade_radius_m");

@@ -12,6 +12,7 @@
 #include "dep/geometry/trajectory_time.h"
 #include "dep/map/esdf.h"
 #include "dep/map/occupancy_map.h"
+#include "dep/map/reachable_census.h"
 #include "dep/planning/collision_checker.h"
 #include "dep/planning/obstacle_predictor.h"
 
@@ -957,6 +958,10 @@ PlanningResult DepPlanner::plan(const PlanningRequest& request, const Terminatio
   r.stats.emplace_back("max_gain", stats_.max_gain);
   r.stats.emplace_back("reachable", stats_.reachable);
   r.stats.emplace_back("known_voxels", static_cast<double>(context_.map->knownCount()));
+  if (stats_.census.valid) {
+    r.stats.emplace_back("region", static_cast<double>(stats_.census.region));
+    r.stats.emplace_back("region_unknown", static_cast<double>(stats_.census.unknown));
+  }
   if (stats_.judged) {
     r.stats.emplace_back("outing_gain", stats_.outing_gain);
     r.stats.emplace_back("outing_revealed", stats_.outing_revealed);
@@ -998,6 +1003,21 @@ PlanningResult DepPlanner::explore(const PlanningRequest& request,
       }
     }
     outing_.active = false;
+  }
+  // What the map says is left. Most of a run's last per cent comes in long trips for a few
+  // voxels each; when the map says little is left, stop rather than fly them.
+  stats_.census = censusReachable(*context_.map, request.current.position_m,
+                                  0.5 * context_.robot.size_m, census_scratch_);
+  if (params_.complete_known_fraction > 0.0 && stats_.census.valid &&
+      stats_.census.knownFraction() >= params_.complete_known_fraction) {
+    r.status = PlanningStatus::kComplete;
+    char line[160];
+    std::snprintf(line, sizeof(line),
+                  "%.1f %% of the reachable space is known (at least %.1f %%); %lld voxels left",
+                  100.0 * stats_.census.knownFraction(), 100.0 * params_.complete_known_fraction,
+                  static_cast<long long>(stats_.census.unknown));
+    r.message = line;
+    return r;
   }
   // 1. Roadmap.
   std::vector<NodeId> added;

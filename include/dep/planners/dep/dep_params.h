@@ -119,6 +119,14 @@ struct DepParams {
   double low_yield_ratio = 0.1;
   double low_yield_fraction = 0.005;  ///< default 0.005 (0.5 %)
   double low_yield_radius_m = 1.0;    ///< default 1.0 m (nodes that close share the view)
+  /// Complete once the known part of the space the robot could still get to (the
+  /// ReachableCensus of the map at the robot) is at least this fraction (not in the paper): the
+  /// planner's own coverage estimate. The last per cent of a map takes minutes of mop-up trips
+  /// for a few voxels each; this ends the run when the map says little is left. In [0, 1], 0
+  /// turns it off; default 0.955 (docs/dep-planner.md: in 24 recorded runs the estimate was
+  /// within 0.5-2 points below the true coverage in 8 of 12 scenarios, and far below it where
+  /// unseen surfaces open the flood to the space behind them, so there it never fires).
+  double complete_known_fraction = 0.955;
   /// A goal needs this much room beyond the safety margin above and below the bare robot box,
   /// free of occupied voxels (as CollisionParams::vertical_extra_m, for goals only; sideways the
   /// bare box is enough) [m], default 0.1; 0 turns it off. A goal just over a wall or fence top

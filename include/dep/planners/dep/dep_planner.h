@@ -10,6 +10,7 @@
 #include <unordered_set>
 #include <vector>
 
+#include "dep/map/reachable_census.h"
 #include "dep/planners/dep/dep_params.h"
 #include "dep/planning/collision_checker.h"
 #include "dep/planning/exploration_planner.h"
@@ -36,6 +37,7 @@ struct DepIterationStats {
   bool judged = false;           ///< the trajectory just finished was judged (reached its goal)
   double outing_gain = 0.0;      ///< the path gain it was chosen for
   double outing_revealed = 0.0;  ///< voxels it made known
+  ReachableCensus census;        ///< the space the robot could still get to, at the start
 };
 
 /// DEP behind the ExplorationPlanner interface. One plan() call is one iteration of the paper's
@@ -172,6 +174,7 @@ class DepPlanner final : public ExplorationPlanner {
   std::vector<std::uint8_t> head_;      // per map voxel: head-fill state (see headFill)
   bool head_swept_ = false;             // headFill has visited the whole grid once
   std::vector<Vec3> last_path_m_;       // waypoints of the last trajectory
+  CensusScratch census_scratch_;        // buffers of the per-iteration ReachableCensus
   std::vector<Pose> last_unrefined_;
   std::vector<NodeId> last_candidates_;
   bool people_seen_ = false;

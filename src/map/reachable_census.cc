@@ -1,0 +1,160 @@
+#include "dep/map/reachable_census.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace dep {
+namespace {
+
+// A grid with one cell of padding on every side, so that a flood needs no bounds checks.
+struct Padded {
+  std::int64_t nx, ny, nz;  // padded extents
+  [[nodiscard]] std::int64_t count() const { return nx * ny * nz; }
+  [[nodiscard]] std::int64_t at(std::int64_t x, std::int64_t y, std::int64_t z) const {
+    return (z * ny + y) * nx + x;
+  }
+};
+
+// Dilates a 0/1 mask by r voxels along each axis (a box-shaped structuring element), using
+// `tmp` as scratch. Rows along x are contiguous, so the y and z passes OR whole rows.
+void dilate(std::vector<std::uint8_t>& mask, std::vector<std::uint8_t>& tmp, const Padded& g,
+            const VoxelIndex& r) {
+  const std::int64_t nx = g.nx;
+  const std::int64_t row = nx;
+  const std::int64_t plane = g.nx * g.ny;
+  if (r.x() > 0) {
+    tmp = mask;
+    for (std::int64_t base = 0; base < g.count(); base += row) {
+      const std::uint8_t* in = tmp.data() + base;
+      std::uint8_t* out = mask.data() + base;
+      for (std::int64_t d = 1; d <= r.x() && d < nx; ++d) {
+        for (std::int64_t x = d; x < nx; ++x) out[x] |= in[x - d];
+        for (std::int64_t x = 0; x + d < nx; ++x) out[x] |= in[x + d];
+      }
+    }
+  }
+  const auto pass = [&](std::int64_t stride, std::int64_t extent, int radius) {
+    if (radius <= 0) return;
+    tmp = mask;
+    const std::int64_t outer = g.count() / (stride * extent);
+    for (std::int64_t o = 0; o < outer; ++o) {
+      for (std::int64_t j = 0; j < extent; ++j) {
+        std::uint8_t* out = mask.data() + o * stride * extent + j * stride;
+        for (std::int64_t d = -radius; d <= radius; ++d) {
+          if (d == 0 || j + d < 0 || j + d >= extent) continue;
+          const std::uint8_t* in = tmp.data() + o * stride * extent + (j + d) * stride;
+          for (std::int64_t i = 0; i < stride; ++i) out[i] |= in[i];
+        }
+      }
+    }
+  };
+  pass(row, g.ny, r.y());
+  pass(plane, g.nz, r.z());
+}
+
+}  // namespace
+
+ReachableCensus censusReachable(const OccupancyMap& map, const Vec3& robot_m,
+                                const Vec3& box_half_m) {
+  CensusScratch scratch;
+  return censusReachable(map, robot_m, box_half_m, scratch);
+}
+
+ReachableCensus censusReachable(const OccupancyMap& map, const Vec3& robot_m,
+                                const Vec3& box_half_m, CensusScratch& scratch) {
+  ReachableCensus c;
+  const VoxelBlockRange& range = map.range();
+  if (range.count() == 0) return c;
+  const Padded g{range.dims.x() + 2, range.dims.y() + 2, range.dims.z() + 2};
+  if (g.count() > std::numeric_limits<std::int32_t>::max()) return c;  // 2^31 voxels: 2 GB each
+  const double res = map.resolution();
+  // Voxels beyond its own that a box centred on a voxel centre overlaps, per axis.
+  VoxelIndex r;
+  for (int a = 0; a < 3; ++a)
+    r[a] = std::max(0, static_cast<int>(std::ceil(box_half_m[a] / res - 0.5 - 1e-9)));
+  const std::uint8_t* s = map.stateData();
+  constexpr auto kUnknown = static_cast<std::uint8_t>(VoxelState::kUnknown);
+  constexpr auto kOccupied = static_cast<std::uint8_t>(VoxelState::kOccupied);
+  const auto n = static_cast<std::size_t>(g.count());
+  std::vector<std::uint8_t>& blocked = scratch.mask;
+  std::vector<std::uint8_t>& tmp = scratch.tmp;
+  blocked.assign(n, 0);
+  std::int64_t k = 0;
+  for (std::int64_t z = 1; z < g.nz - 1; ++z)
+    for (std::int64_t y = 1; y < g.ny - 1; ++y) {
+      std::uint8_t* out = blocked.data() + g.at(1, y, z);
+      for (std::int64_t x = 0; x < g.nx - 2; ++x, ++k) out[x] = s[k] == kOccupied ? 1 : 0;
+    }
+  dilate(blocked, tmp, g, r);
+  // The padding walls the flood in.
+  for (std::int64_t z = 0; z < g.nz; ++z) {
+    for (std::int64_t y = 0; y < g.ny; ++y) {
+      std::uint8_t* row = blocked.data() + g.at(0, y, z);
+      if (z == 0 || z == g.nz - 1 || y == 0 || y == g.ny - 1) {
+        std::fill(row, row + g.nx, std::uint8_t{1});
+      } else {
+        row[0] = row[g.nx - 1] = 1;
+      }
+    }
+  }
+  // Seed: the robot's voxel, or the nearest known free and clear one next to it.
+  const VoxelIndex at = map.lattice().indexOf(robot_m);
+  std::int64_t seed = -1;
+  int best = 1 << 30;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const VoxelIndex v = at + VoxelIndex(dx, dy, dz);
+        const int d = dx * dx + dy * dy + dz * dz;
+        if (!range.contains(v) || d >= best) continue;
+        const VoxelIndex l = v - range.min;
+        const std::int64_t p = g.at(l.x() + 1, l.y() + 1, l.z() + 1);
+        if (blocked[static_cast<std::size_t>(p)] || s[range.linear(v)] == kUnknown) continue;
+        seed = p;
+        best = d;
+      }
+  if (seed < 0) return c;
+  // Scanline flood: each queued voxel is grown into its whole clear run along x, marked 2 in
+  // `blocked`; the runs next to it in the four neighbouring rows are queued once each.
+  std::vector<std::int32_t>& queue = scratch.queue;
+  queue.clear();
+  queue.push_back(static_cast<std::int32_t>(seed));
+  std::uint8_t* b = blocked.data();
+  const std::int64_t rows[4] = {g.nx, -g.nx, g.nx * g.ny, -g.nx * g.ny};
+  while (!queue.empty()) {
+    std::int64_t lo = queue.back();
+    queue.pop_back();
+    if (b[lo] != 0) continue;
+    std::int64_t hi = lo;
+    while (b[lo - 1] == 0) --lo;  // the padding stops both scans
+    while (b[hi + 1] == 0) ++hi;
+    std::fill(b + lo, b + hi + 1, std::uint8_t{2});
+    c.reached += hi - lo + 1;
+    for (const std::int64_t step : rows) {
+      bool in_run = false;
+      for (std::int64_t k = lo + step; k <= hi + step; ++k) {
+        const bool clear = b[k] == 0;
+        if (clear && !in_run) queue.push_back(static_cast<std::int32_t>(k));
+        in_run = clear;
+      }
+    }
+  }
+  for (std::uint8_t& b : blocked) b = b == 2 ? 1 : 0;
+  dilate(blocked, tmp, g, r + VoxelIndex::Ones());
+  k = 0;
+  for (std::int64_t z = 1; z < g.nz - 1; ++z)
+    for (std::int64_t y = 1; y < g.ny - 1; ++y) {
+      const std::uint8_t* in = blocked.data() + g.at(1, y, z);
+      for (std::int64_t x = 0; x < g.nx - 2; ++x, ++k) {
+        if (!in[x]) continue;
+        ++c.region;
+        c.unknown += s[k] == kUnknown ? 1 : 0;
+      }
+    }
+  c.valid = true;
+  return c;
+}
+
+}  // namespace dep
