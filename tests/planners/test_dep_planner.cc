@@ -434,6 +434,35 @@ TEST(DepPlanner, ReplanAvoidsPredictedObstacleWithoutSamplingOrEvaluating) {
   }
 }
 
+TEST(DepPlanner, ReplansLongAfterTheLastIterationGrowTheRoadmap) {
+  // Replans never sample; but a replan asked explore_every_s (30 s) or more after the last
+  // iteration runs a full one, so a robot kept replanning by people still grows its roadmap into
+  // space revealed in the meantime.
+  for (const double every : {0.0, 30.0}) {
+    World w({Vec3(3, 4, 1.2)});
+    DepParams p = noRefine();
+    p.explore_every_s = every;
+    DepPlanner planner(p);
+    planner.setup(w.context);
+    ASSERT_EQ(planner.plan(requestAt(Vec3(3, 4, 1.2)), {}).status, PlanningStatus::kTrajectory);
+    const std::size_t nodes = planner.roadmap().nodeCount();
+    test::revealAround(w.map, w.truth, {Vec3(3, 4, 1.2)}, 5.0);
+    w.esdf->recompute(w.map);
+    PlanningRequest soon = requestAt(Vec3(3, 4, 1.2), 0.0, 10.0);
+    soon.replan = true;
+    (void)planner.plan(soon, {});
+    EXPECT_EQ(planner.roadmap().nodeCount(), nodes) << every;
+    PlanningRequest late = requestAt(Vec3(3, 4, 1.2), 0.0, 40.0);
+    late.replan = true;
+    (void)planner.plan(late, {});
+    if (every > 0.0) {
+      EXPECT_GT(planner.roadmap().nodeCount(), nodes);
+    } else {
+      EXPECT_EQ(planner.roadmap().nodeCount(), nodes);
+    }
+  }
+}
+
 TEST(DepPlanner, EvadeStepsOutOfAFastWalkersLane) {
   // A person walking at 0.9 m/s (three times the drone's top speed) straight at a hovering
   // robot, 2.5 m away, with predicted boxes that grow like the tracker's: every roadmap path is
@@ -630,6 +659,9 @@ TEST(DepPlanner, ParamsRoundTripAndErrorsNameTheField) {
     EXPECT_NE(std::string(e.what()).find("dep.evade.vertical_gap_m"), std::string::npos)
         << e.what();
   }
+  ParamSet never;
+  never.set("explore_every_s", "-1");
+  EXPECT_THROW((void)DepParams::fromParams(never), ConfigError);
   p.complete_known_fraction = 0.97;
   EXPECT_DOUBLE_EQ(DepParams::fromParams(p.toParams()).complete_known_fraction, 0.97);
   for (const char* value : {"-0.01", "1.5", "nan"}) {

@@ -65,6 +65,7 @@ void visit(DepParams& p, const FieldVisitor& v) {
   v.real("threat.margin_m", p.threat.margin_m);
   v.real("threat.vertical_margin_m", p.threat.vertical_margin_m);
   v.real("evade_radius_m", p.evade_radius_m);
+  v.real("explore_every_s", p.explore_every_s);
   v.real("evade.safe_gap_m", p.evade.safe_gap_m);
   v.real("evade.vertical_gap_m", p.evade.vertical_gap_m);
   v.real("evade.speed_spread", p.evade.speed_spread);
@@ -150,6 +151,9 @@ void DepParams::validate(const std::string& prefix) const {
   optimizer.validate(f + "optimizer");
   threat.validate(f + "threat");
   requirePositive(evade_radius_m, f + "evade_radius_m");
+  requireFinite(explore_every_s, f + "explore_every_s");
+  if (explore_every_s < 0.0)
+    throw ConfigError(f + "explore_every_s", "must be >= 0, got " + text(explore_every_s));
   evade.validate(f + "evade");
   people.validate(f + "people");
 }

@@ -100,6 +100,7 @@ void DepPlanner::clear() {
   outing_ = {};
   low_yield_goals_ = 0;
   unsticks_ = 0;
+  last_explore_s_ = -1e300;
   flew_since_last_plan_ = true;
   people_seen_ = false;
   trace_.clear();
@@ -952,7 +953,20 @@ PlanningResult DepPlanner::finish(const PlanningRequest& request, Candidate best
 PlanningResult DepPlanner::plan(const PlanningRequest& request, const TerminationCondition& stop) {
   if (!ready_) throw std::logic_error("DepPlanner::plan before setup()");
   stats_ = {};
-  if (request.replan) return replan(request);
+  if (request.replan) {
+    if (params_.explore_every_s <= 0.0 ||
+        request.time_s - last_explore_s_ < params_.explore_every_s)
+      return replan(request);
+    // Replanning for long: a full iteration grows the roadmap and refreshes the gains, so that
+    // new goals away from the people can appear. Its candidates face the same threat check.
+    last_explore_s_ = request.time_s;
+    PlanningResult r = explore(request, stop);
+    if (r.status == PlanningStatus::kTrajectory || r.status == PlanningStatus::kNoSafePath)
+      return r;
+    stats_ = {};
+    return replan(request);  // a replan request cannot end the run
+  }
+  last_explore_s_ = request.time_s;
   PlanningResult r = explore(request, stop);
   // Every iteration's view of what is left, for timing.json's per-call record.
   r.stats.emplace_back("max_gain", stats_.max_gain);

@@ -142,6 +142,13 @@ struct DepParams {
   ThreatParams threat;
   /// When no goal can be reached safely, flee to a node within this path distance [m], default 4.
   double evade_radius_m = 4.0;
+  /// A replan request this long or longer after the last exploration iteration gets a full
+  /// iteration instead (sampling, gain updates, candidates checked against the tracked
+  /// obstacles, an escape if none is safe) [s] (not in the paper). Replans neither sample nor
+  /// update gains: a robot whose every trajectory is cut short by people passing never grows its
+  /// roadmap otherwise (uav_corridor seeds 7 and 10 replanned for an hour at 12 % coverage).
+  /// Default 30; 0 turns it off.
+  double explore_every_s = 30.0;
   EvadeParams evade;    ///< how escapes are scored (not in the paper)
   PeopleParams people;  ///< exposure pricing once people are seen (not in the paper)
 

@@ -175,6 +175,7 @@ class DepPlanner final : public ExplorationPlanner {
   bool head_swept_ = false;             // headFill has visited the whole grid once
   std::vector<Vec3> last_path_m_;       // waypoints of the last trajectory
   CensusScratch census_scratch_;        // buffers of the per-iteration ReachableCensus
+  double last_explore_s_ = -1e300;      // request time of the last exploration iteration
   std::vector<Pose> last_unrefined_;
   std::vector<NodeId> last_candidates_;
   bool people_seen_ = false;
