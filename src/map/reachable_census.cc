@@ -22,11 +22,9 @@ struct Padded {
 void dilate(std::vector<std::uint8_t>& mask, std::vector<std::uint8_t>& tmp, const Padded& g,
             const VoxelIndex& r) {
   const std::int64_t nx = g.nx;
-  const std::int64_t row = nx;
-  const std::int64_t plane = g.nx * g.ny;
   if (r.x() > 0) {
     tmp = mask;
-    for (std::int64_t base = 0; base < g.count(); base += row) {
+    for (std::int64_t base = 0; base < g.count(); base += nx) {
       const std::uint8_t* in = tmp.data() + base;
       std::uint8_t* out = mask.data() + base;
       for (std::int64_t d = 1; d <= r.x() && d < nx; ++d) {
@@ -50,8 +48,8 @@ void dilate(std::vector<std::uint8_t>& mask, std::vector<std::uint8_t>& tmp, con
       }
     }
   };
-  pass(row, g.ny, r.y());
-  pass(plane, g.nz, r.z());
+  pass(nx, g.ny, r.y());
+  pass(nx * g.ny, g.nz, r.z());
 }
 
 }  // namespace
@@ -134,14 +132,14 @@ ReachableCensus censusReachable(const OccupancyMap& map, const Vec3& robot_m,
     c.reached += hi - lo + 1;
     for (const std::int64_t step : rows) {
       bool in_run = false;
-      for (std::int64_t k = lo + step; k <= hi + step; ++k) {
-        const bool clear = b[k] == 0;
-        if (clear && !in_run) queue.push_back(static_cast<std::int32_t>(k));
+      for (std::int64_t q = lo + step; q <= hi + step; ++q) {
+        const bool clear = b[q] == 0;
+        if (clear && !in_run) queue.push_back(static_cast<std::int32_t>(q));
         in_run = clear;
       }
     }
   }
-  for (std::uint8_t& b : blocked) b = b == 2 ? 1 : 0;
+  for (std::uint8_t& v : blocked) v = v == 2 ? 1 : 0;
   dilate(blocked, tmp, g, r + VoxelIndex::Ones());
   k = 0;
   for (std::int64_t z = 1; z < g.nz - 1; ++z)

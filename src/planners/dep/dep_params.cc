@@ -140,7 +140,8 @@ void DepParams::validate(const std::string& prefix) const {
   for (const auto& [name, value] : {std::pair{"low_yield_ratio", low_yield_ratio},
                                     {"low_yield_fraction", low_yield_fraction},
                                     {"low_yield_radius_m", low_yield_radius_m},
-                                    {"goal_vertical_extra_m", goal_vertical_extra_m}}) {
+                                    {"goal_vertical_extra_m", goal_vertical_extra_m},
+                                    {"explore_every_s", explore_every_s}}) {
     requireFinite(value, f + name);
     if (value < 0.0) throw ConfigError(f + name, "must be >= 0, got " + text(value));
   }
@@ -151,9 +152,6 @@ void DepParams::validate(const std::string& prefix) const {
   optimizer.validate(f + "optimizer");
   threat.validate(f + "threat");
   requirePositive(evade_radius_m, f + "evade_radius_m");
-  requireFinite(explore_every_s, f + "explore_every_s");
-  if (explore_every_s < 0.0)
-    throw ConfigError(f + "explore_every_s", "must be >= 0, got " + text(explore_every_s));
   evade.validate(f + "evade");
   people.validate(f + "people");
 }

@@ -953,21 +953,19 @@ PlanningResult DepPlanner::finish(const PlanningRequest& request, Candidate best
 PlanningResult DepPlanner::plan(const PlanningRequest& request, const TerminationCondition& stop) {
   if (!ready_) throw std::logic_error("DepPlanner::plan before setup()");
   stats_ = {};
-  if (request.replan) {
-    if (params_.explore_every_s <= 0.0 ||
-        request.time_s - last_explore_s_ < params_.explore_every_s)
-      return replan(request);
-    // Replanning for long: a full iteration grows the roadmap and refreshes the gains, so that
-    // new goals away from the people can appear. Its candidates face the same threat check.
-    last_explore_s_ = request.time_s;
-    PlanningResult r = explore(request, stop);
-    if (r.status == PlanningStatus::kTrajectory || r.status == PlanningStatus::kNoSafePath)
-      return r;
+  // Replans neither sample nor update gains; after explore_every_s of nothing else, a full
+  // iteration grows the roadmap and refreshes the gains, so that goals away from the people can
+  // appear. Its candidates face the same threat check.
+  const bool explore_due =
+      params_.explore_every_s > 0.0 && request.time_s - last_explore_s_ >= params_.explore_every_s;
+  if (request.replan && !explore_due) return replan(request);
+  last_explore_s_ = request.time_s;
+  PlanningResult r = explore(request, stop);
+  if (request.replan && r.status != PlanningStatus::kTrajectory &&
+      r.status != PlanningStatus::kNoSafePath) {
     stats_ = {};
     return replan(request);  // a replan request cannot end the run
   }
-  last_explore_s_ = request.time_s;
-  PlanningResult r = explore(request, stop);
   // Every iteration's view of what is left, for timing.json's per-call record.
   r.stats.emplace_back("max_gain", stats_.max_gain);
   r.stats.emplace_back("reachable", stats_.reachable);
