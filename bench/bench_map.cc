@@ -170,8 +170,8 @@ void BM_EsdfFullRecompute40x30x3(benchmark::State& state) {
 }
 BENCHMARK(BM_EsdfFullRecompute40x30x3)->Unit(benchmark::kMillisecond);
 
-// DEP's stop check runs this once per planning iteration: 40 x 30 x 3 m is 450,000 voxels, the
-// size of the office scenario's grid.
+// DEP's stop check runs this once per planning iteration (with open_too: the closed and the
+// open census): 40 x 30 x 3 m is 450,000 voxels, the size of the office scenario's grid.
 void BM_ReachableCensus40x30x3(benchmark::State& state) {
   const CameraModel camera{CameraParams{}};
   OccupancyMap map(OccupancyMapParams{}, Aabb(Vec3(0.0, 0.0, 0.0), Vec3(40.0, 30.0, 3.0)));
@@ -179,11 +179,18 @@ void BM_ReachableCensus40x30x3(benchmark::State& state) {
   const Vec3 robot(20.0, 15.0, 1.5);
   const Vec3 half(0.2, 0.2, 0.15);
   CensusScratch scratch;  // as the planner keeps it
-  if (!censusReachable(map, robot, half, scratch).valid)
+  CensusOptions options;  // the planner's: closing by one voxel, and the open census beside it
+  options.report_sealed = state.range(0) != 0;
+  if (!censusReachable(map, robot, half, scratch, options).valid)
     state.SkipWithError("no free voxel at the robot");
-  for (auto _ : state) benchmark::DoNotOptimize(censusReachable(map, robot, half, scratch));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(censusReachable(map, robot, half, scratch, options));
 }
-BENCHMARK(BM_ReachableCensus40x30x3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReachableCensus40x30x3)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("open_too")
+    ->Unit(benchmark::kMillisecond);
 
 // Dense vs hashed storage: the same per-frame free-space ray set (rays to each distinct end
 // voxel of a 640x480 frame) applied as log-odds updates to a dense array (with a stamp array for

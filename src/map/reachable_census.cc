@@ -52,16 +52,9 @@ void dilate(std::vector<std::uint8_t>& mask, std::vector<std::uint8_t>& tmp, con
   pass(nx * g.ny, g.nz, r.z());
 }
 
-}  // namespace
-
-ReachableCensus censusReachable(const OccupancyMap& map, const Vec3& robot_m,
-                                const Vec3& box_half_m) {
-  CensusScratch scratch;
-  return censusReachable(map, robot_m, box_half_m, scratch);
-}
-
-ReachableCensus censusReachable(const OccupancyMap& map, const Vec3& robot_m,
-                                const Vec3& box_half_m, CensusScratch& scratch) {
+// The census proper; leaves the grown region in scratch.mask (padded layout, 1 = in it).
+ReachableCensus regionOf(const OccupancyMap& map, const Vec3& robot_m, const Vec3& box_half_m,
+                         CensusScratch& scratch, const CensusOptions& options) {
   ReachableCensus c;
   const VoxelBlockRange& range = map.range();
   if (range.count() == 0) return c;
@@ -85,18 +78,33 @@ ReachableCensus censusReachable(const OccupancyMap& map, const Vec3& robot_m,
       std::uint8_t* out = blocked.data() + g.at(1, y, z);
       for (std::int64_t x = 0; x < g.nx - 2; ++x, ++k) out[x] = s[k] == kOccupied ? 1 : 0;
     }
-  dilate(blocked, tmp, g, r);
-  // The padding walls the flood in.
-  for (std::int64_t z = 0; z < g.nz; ++z) {
-    for (std::int64_t y = 0; y < g.ny; ++y) {
-      std::uint8_t* row = blocked.data() + g.at(0, y, z);
-      if (z == 0 || z == g.nz - 1 || y == 0 || y == g.ny - 1) {
-        std::fill(row, row + g.nx, std::uint8_t{1});
-      } else {
-        row[0] = row[g.nx - 1] = 1;
+  if (options.close_unknown_voxels > 0) {
+    dilate(blocked, tmp, g, VoxelIndex::Constant(options.close_unknown_voxels));
+    k = 0;
+    for (std::int64_t z = 1; z < g.nz - 1; ++z)
+      for (std::int64_t y = 1; y < g.ny - 1; ++y) {
+        std::uint8_t* out = blocked.data() + g.at(1, y, z);
+        for (std::int64_t x = 0; x < g.nx - 2; ++x, ++k)
+          if (out[x] && s[k] != kUnknown && s[k] != kOccupied) out[x] = 0;
+      }
+  }
+  // The padding walls the flood in. Set before the box dilation, it also keeps the box inside
+  // the grid; cleared, it leaves the grid's edge open (the closing above may have marked it).
+  const auto setPadding = [&](std::uint8_t v) {
+    for (std::int64_t z = 0; z < g.nz; ++z) {
+      for (std::int64_t y = 0; y < g.ny; ++y) {
+        std::uint8_t* row = blocked.data() + g.at(0, y, z);
+        if (z == 0 || z == g.nz - 1 || y == 0 || y == g.ny - 1) {
+          std::fill(row, row + g.nx, v);
+        } else {
+          row[0] = row[g.nx - 1] = v;
+        }
       }
     }
-  }
+  };
+  setPadding(options.box_inside_grid ? 1 : 0);
+  dilate(blocked, tmp, g, r);
+  setPadding(1);
   // Seed: the robot's voxel, or the nearest known free and clear one next to it.
   const VoxelIndex at = map.lattice().indexOf(robot_m);
   std::int64_t seed = -1;
@@ -152,6 +160,55 @@ ReachableCensus censusReachable(const OccupancyMap& map, const Vec3& robot_m,
       }
     }
   c.valid = true;
+  return c;
+}
+
+}  // namespace
+
+ReachableCensus censusReachable(const OccupancyMap& map, const Vec3& robot_m,
+                                const Vec3& box_half_m, const CensusOptions& options) {
+  CensusScratch scratch;
+  return censusReachable(map, robot_m, box_half_m, scratch, options);
+}
+
+ReachableCensus censusReachable(const OccupancyMap& map, const Vec3& robot_m,
+                                const Vec3& box_half_m, CensusScratch& scratch,
+                                const CensusOptions& options) {
+  const bool narrowed = options.close_unknown_voxels > 0 || options.box_inside_grid;
+  if (!options.report_sealed || !narrowed) {
+    ReachableCensus c = regionOf(map, robot_m, box_half_m, scratch, options);
+    if (options.report_sealed) {
+      c.open_region = c.region;
+      c.open_unknown = c.unknown;
+    }
+    return c;
+  }
+  CensusOptions open = options;
+  open.close_unknown_voxels = 0;
+  open.box_inside_grid = false;
+  const ReachableCensus wide = regionOf(map, robot_m, box_half_m, scratch, open);
+  scratch.open.swap(scratch.mask);
+  ReachableCensus c = regionOf(map, robot_m, box_half_m, scratch, options);
+  if (!wide.valid || !c.valid) return c;
+  c.open_region = wide.region;
+  c.open_unknown = wide.unknown;
+  // What the narrowing cut off: in the open region, not in this one.
+  const VoxelBlockRange& range = map.range();
+  const std::uint8_t* s = map.stateData();
+  constexpr auto kFree = static_cast<std::uint8_t>(VoxelState::kFree);
+  const std::int64_t nx = range.dims.x() + 2, ny = range.dims.y() + 2;
+  std::int64_t k = 0;
+  for (std::int64_t z = 1; z <= range.dims.z(); ++z)
+    for (std::int64_t y = 1; y <= range.dims.y(); ++y) {
+      const std::int64_t row = (z * ny + y) * nx + 1;
+      const std::uint8_t* a = scratch.open.data() + row;
+      const std::uint8_t* b = scratch.mask.data() + row;
+      for (std::int64_t x = 0; x < range.dims.x(); ++x, ++k) {
+        if (!a[x] || b[x]) continue;
+        ++c.sealed;
+        c.sealed_free += s[k] == kFree ? 1 : 0;
+      }
+    }
   return c;
 }
 

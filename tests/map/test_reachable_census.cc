@@ -1,5 +1,6 @@
 // ReachableCensus: counts against a direct oracle (box overlaps tested voxel by voxel, a flood
-// over VoxelIndex neighbours) on random maps, and a gap narrower than the box by hand.
+// over VoxelIndex neighbours) on random maps with every option, and by hand: a gap narrower than
+// the box, an unseen patch of a wall that the closing seals, a floor layer the box cannot use.
 
 #include <gtest/gtest.h>
 
@@ -25,16 +26,39 @@ std::vector<VoxelIndex> allVoxels(const OccupancyMap& map) {
 
 // The reachable census written out directly: a box centred on voxel v overlaps voxel w when
 // their metric boxes overlap with positive volume.
-ReachableCensus reachableOracle(const OccupancyMap& map, const Vec3& robot_m, const Vec3& half) {
+// Closing: an unknown voxel with an occupied one at most `close` voxels away on every axis
+// counts as occupied. Inside the grid: every voxel the box overlaps is a voxel of the grid.
+ReachableCensus reachableOracle(const OccupancyMap& map, const Vec3& robot_m, const Vec3& half,
+                                const CensusOptions& options,
+                                std::set<std::array<int, 3>>* region = nullptr) {
   const double res = map.resolution();
   const auto overlaps = [&](const VoxelIndex& v, const VoxelIndex& w) {
     const Vec3 d = (map.lattice().center(v) - map.lattice().center(w)).cwiseAbs();
     return (d.array() < half.array() + 0.5 * res - 1e-9).all();
   };
   const std::vector<VoxelIndex> all = allVoxels(map);
+  const auto solid = [&](const VoxelIndex& w) {
+    if (map.state(w) == VoxelState::kOccupied) return true;
+    if (map.state(w) != VoxelState::kUnknown || options.close_unknown_voxels <= 0) return false;
+    for (const VoxelIndex& o : all)
+      if (map.state(o) == VoxelState::kOccupied &&
+          (o - w).cwiseAbs().maxCoeff() <= options.close_unknown_voxels)
+        return true;
+    return false;
+  };
   const auto blocked = [&](const VoxelIndex& v) {
+    if (options.box_inside_grid) {
+      for (int a = 0; a < 3; ++a) {
+        const int r = std::max(0, static_cast<int>(std::ceil(half[a] / res - 0.5 - 1e-9)));
+        for (const int s : {-r, r}) {
+          VoxelIndex e = v;
+          e[a] += s;
+          if (!map.contains(e)) return true;
+        }
+      }
+    }
     for (const VoxelIndex& w : all)
-      if (map.state(w) == VoxelState::kOccupied && overlaps(v, w)) return true;
+      if (overlaps(v, w) && solid(w)) return true;
     return false;
   };
   ReachableCensus c;
@@ -81,6 +105,7 @@ ReachableCensus reachableOracle(const OccupancyMap& map, const Vec3& robot_m, co
       }
     }
     if (!in) continue;
+    if (region != nullptr) region->insert({w.x(), w.y(), w.z()});
     ++c.region;
     c.unknown += map.state(w) == VoxelState::kUnknown ? 1 : 0;
   }
@@ -91,7 +116,7 @@ ReachableCensus reachableOracle(const OccupancyMap& map, const Vec3& robot_m, co
 TEST(ReachableCensus, MatchesADirectFloodOnRandomMaps) {
   Rng rng(5);
   int valid = 0;
-  for (int trial = 0; trial < 24; ++trial) {
+  for (int trial = 0; trial < 48; ++trial) {
     const Aabb bounds{Vec3(0, 0, 0), Vec3(2.0, 1.6 + 0.2 * (trial % 2), 1.0 + 0.2 * (trial % 3))};
     OccupancyMap map(OccupancyMapParams{}, bounds);
     const double p_occ = rng.uniform(0.0, 0.06);
@@ -104,16 +129,36 @@ TEST(ReachableCensus, MatchesADirectFloodOnRandomMaps) {
     // The robot box of the defaults and a thinner one (zero overlap along z).
     const Vec3 half = trial % 2 == 0 ? Vec3(0.2, 0.2, 0.15) : Vec3(0.3, 0.1, 0.1);
     const Vec3 robot(rng.uniform(0.3, 1.7), rng.uniform(0.3, 1.3), rng.uniform(0.3, 0.7));
-    const ReachableCensus got = censusReachable(map, robot, half);
-    const ReachableCensus want = reachableOracle(map, robot, half);
+    const CensusOptions options{trial % 3, trial % 4 < 2};
+    const ReachableCensus got = censusReachable(map, robot, half, options);
+    const ReachableCensus want = reachableOracle(map, robot, half, options);
     ASSERT_EQ(got.valid, want.valid) << trial;
     if (!got.valid) continue;
     ++valid;
     EXPECT_EQ(got.reached, want.reached) << trial;
     EXPECT_EQ(got.region, want.region) << trial;
     EXPECT_EQ(got.unknown, want.unknown) << trial;
+    // What the closing and the grid rule cut off: the open region's voxels outside this one.
+    CensusOptions reporting = options;
+    reporting.report_sealed = true;
+    const ReachableCensus both = censusReachable(map, robot, half, reporting);
+    std::set<std::array<int, 3>> open_set, narrow_set;
+    const ReachableCensus open =
+        reachableOracle(map, robot, half, CensusOptions{0, false}, &open_set);
+    (void)reachableOracle(map, robot, half, options, &narrow_set);
+    EXPECT_EQ(both.region, want.region) << trial;
+    EXPECT_EQ(both.open_region, open.region) << trial;
+    EXPECT_EQ(both.open_unknown, open.unknown) << trial;
+    std::int64_t sealed = 0, sealed_free = 0;
+    for (const auto& a : open_set) {
+      if (narrow_set.count(a) != 0) continue;
+      ++sealed;
+      sealed_free += map.state(VoxelIndex(a[0], a[1], a[2])) == VoxelState::kFree ? 1 : 0;
+    }
+    EXPECT_EQ(both.sealed, sealed) << trial;
+    EXPECT_EQ(both.sealed_free, sealed_free) << trial;
   }
-  EXPECT_GE(valid, 12) << "too few trials had a clear start";
+  EXPECT_GE(valid, 24) << "too few trials had a clear start";
 }
 
 TEST(ReachableCensus, AGapNarrowerThanTheBoxKeepsTheRoomBehindItOut) {
@@ -131,7 +176,10 @@ TEST(ReachableCensus, AGapNarrowerThanTheBoxKeepsTheRoomBehindItOut) {
         const bool open = y >= 3 - gap / 2 && y <= 3 + gap / 2 && z >= 1 && z <= 3;
         if (!open) map.setState(lo + VoxelIndex(5, y, z), VoxelState::kOccupied);
       }
-    const ReachableCensus c = censusReachable(map, Vec3(0.5, 0.7, 0.5), half);
+    // The gap's voxels are unknown and touch the wall: with the closing on, both gaps are sealed.
+    EXPECT_LE(censusReachable(map, Vec3(0.5, 0.7, 0.5), half).unknown, 7 * 5) << gap;
+    const ReachableCensus c =
+        censusReachable(map, Vec3(0.5, 0.7, 0.5), half, CensusOptions{0, false});
     ASSERT_TRUE(c.valid);
     if (gap == 1) {
       // A box needs three clear voxels across: the room behind a one-voxel slit is out of reach;
@@ -141,6 +189,70 @@ TEST(ReachableCensus, AGapNarrowerThanTheBoxKeepsTheRoomBehindItOut) {
       EXPECT_EQ(c.unknown, 6 * 7 * 5 + 3 * 3) << "the room behind a box-wide gap and the gap";
     }
   }
+}
+
+// A known free room x < 5 of 12 x 10 x 7 voxels, a wall at x = 5 and unknown space beyond. The
+// wall's middle (y 2-5, z 1-4) is either unseen (unknown) or seen through: free, and so are the
+// two layers behind it that the rays through it crossed.
+OccupancyMap wallWithPatch(bool seen_through) {
+  OccupancyMap map(OccupancyMapParams{}, Aabb{Vec3(0, 0, 0), Vec3(2.4, 2.0, 1.4)});
+  const VoxelIndex lo = map.range().min;
+  for (int y = 0; y < 10; ++y)
+    for (int z = 0; z < 7; ++z) {
+      for (int x = 0; x < 5; ++x) map.setState(lo + VoxelIndex(x, y, z), VoxelState::kFree);
+      const bool patch = y >= 2 && y <= 5 && z >= 1 && z <= 4;
+      if (!patch) {
+        map.setState(lo + VoxelIndex(5, y, z), VoxelState::kOccupied);
+      } else if (seen_through) {
+        for (int x = 5; x < 8; ++x) map.setState(lo + VoxelIndex(x, y, z), VoxelState::kFree);
+      }
+    }
+  return map;
+}
+
+TEST(ReachableCensus, TheClosingSealsAnUnseenPatchButNotAnOpeningSeenThrough) {
+  const Vec3 half(0.2, 0.2, 0.15);
+  const Vec3 robot(0.5, 1.0, 0.7);
+  constexpr std::int64_t kBehind = 6 * 10 * 7;  // the space behind the wall, unknown
+  // Four voxels across: wide enough for the box (three) without the closing.
+  const OccupancyMap unseen = wallWithPatch(false);
+  const ReachableCensus open = censusReachable(unseen, robot, half, CensusOptions{0, true});
+  EXPECT_GT(open.unknown, kBehind / 2);
+  // Closing by one voxel leaves two: sealed, the space behind the wall is out.
+  const ReachableCensus sealed = censusReachable(unseen, robot, half, CensusOptions{1, true});
+  ASSERT_TRUE(sealed.valid);
+  EXPECT_LE(sealed.unknown, 4 * 4 + 2 * 10 * 7);
+  EXPECT_LT(sealed.region, open.region);
+  // Seen through, the opening is free and stays open.
+  const OccupancyMap seen = wallWithPatch(true);
+  EXPECT_GT(censusReachable(seen, robot, half, CensusOptions{1, true}).unknown, kBehind / 2);
+}
+
+TEST(ReachableCensus, KeepsTheBoxInsideTheGrid) {
+  // 15 x 6 x 5 voxels: a known free room x < 7 over an unknown floor layer (z = 0), a wall at
+  // x = 7 seen from z = 2 up (its base unseen), unknown space beyond. A box centred on the floor
+  // layer pokes below the grid and passes under the wall.
+  OccupancyMap map(OccupancyMapParams{}, Aabb{Vec3(0, 0, 0), Vec3(3.0, 1.2, 1.0)});
+  const VoxelIndex lo = map.range().min;
+  for (int x = 0; x < 8; ++x)
+    for (int y = 0; y < 6; ++y)
+      for (int z = 1; z < 5; ++z) {
+        const VoxelIndex v = lo + VoxelIndex(x, y, z);
+        if (x < 7) {
+          map.setState(v, VoxelState::kFree);
+        } else if (z >= 2) {
+          map.setState(v, VoxelState::kOccupied);
+        }
+      }
+  const Vec3 half(0.2, 0.2, 0.15);
+  const Vec3 robot(0.7, 0.6, 0.5);
+  const ReachableCensus under = censusReachable(map, robot, half, CensusOptions{0, false});
+  const ReachableCensus inside = censusReachable(map, robot, half, CensusOptions{0, true});
+  ASSERT_TRUE(under.valid);
+  ASSERT_TRUE(inside.valid);
+  EXPECT_GE(under.unknown, 7 * 6 * 5) << "the far side";
+  // Inside the grid, only the room's floor layer and the wall's base are left unknown.
+  EXPECT_EQ(inside.unknown, 7 * 6 + 6 * 2);
 }
 
 TEST(ReachableCensus, NeedsAKnownFreeVoxelAtTheRobot) {

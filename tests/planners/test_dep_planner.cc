@@ -207,6 +207,40 @@ TEST(DepPlanner, CompletesWhenLittleOfTheReachableSpaceIsUnknown) {
   EXPECT_NE(r.message.find("144 voxels left"), std::string::npos) << r.message;
 }
 
+TEST(DepPlanner, TheClosedCensusEndsARunOnlyWhereWhatItSealedOffIsDark) {
+  // The hall is known but for the inside of a solid block (x 8-11 m), whose west face has an
+  // unseen 3 x 3 voxel patch: the open census floods in through it (the inside is a fifth of the
+  // hall), the closed census seals it. The inside is dark, so the run is complete; with rays seen
+  // through it (free voxels inside), only the open census counts and the planner flies on.
+  const auto plan = [](bool seen_into) {
+    World w({Vec3(3, 4, 1.5)}, 100.0);
+    const VoxelIndex lo = w.map.lattice().indexOf(Vec3(8.1, 0.5, 0.1));
+    const VoxelIndex n(15, 35, 14);  // 3 x 7 x 2.8 m
+    for (int x = 0; x < n.x(); ++x)
+      for (int y = 0; y < n.y(); ++y)
+        for (int z = 0; z < n.z(); ++z) {
+          const bool shell =
+              x == 0 || y == 0 || z == 0 || x == n.x() - 1 || y == n.y() - 1 || z == n.z() - 1;
+          const bool patch = x == 0 && std::abs(y - 17) <= 1 && std::abs(z - 7) <= 1;
+          const bool ray = seen_into && !shell && z == 7 && y >= 10 && y <= 24;
+          w.map.setState(lo + VoxelIndex(x, y, z),
+                         shell && !patch ? VoxelState::kOccupied
+                                         : (ray ? VoxelState::kFree : VoxelState::kUnknown));
+        }
+    w.esdf->recompute(w.map);
+    DepParams p = noRefine();
+    p.min_goal_gain = 1.0;
+    DepPlanner planner(p);
+    planner.setup(w.context);
+    return planner.plan(requestAt(Vec3(3, 4, 1.5)), {});
+  };
+  const PlanningResult dark = plan(false);
+  EXPECT_EQ(dark.status, PlanningStatus::kComplete) << dark.message;
+  EXPECT_NE(dark.message.find("unseen gaps in surfaces closed"), std::string::npos) << dark.message;
+  const PlanningResult seen = plan(true);
+  EXPECT_EQ(seen.status, PlanningStatus::kTrajectory) << seen.message;
+}
+
 // Completion after 3 iterations without a new node; every node with any gain is a goal.
 DepParams terminatesAfterThree() {
   DepParams p = noRefine();
@@ -673,6 +707,30 @@ TEST(DepPlanner, ParamsRoundTripAndErrorsNameTheField) {
     } catch (const ConfigError& e) {
       EXPECT_NE(std::string(e.what()).find("complete_known_fraction"), std::string::npos)
           << e.what();
+    }
+  }
+  p.census_close_voxels = 2;
+  p.census_dark_fraction = 0.05;
+  EXPECT_EQ(DepParams::fromParams(p.toParams()).census_close_voxels, 2);
+  EXPECT_DOUBLE_EQ(DepParams::fromParams(p.toParams()).census_dark_fraction, 0.05);
+  for (const char* value : {"-0.1", "2", "nan"}) {
+    ParamSet dark;
+    dark.set("census_dark_fraction", value);
+    try {
+      (void)DepParams::fromParams(dark);
+      FAIL() << value;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("census_dark_fraction"), std::string::npos) << e.what();
+    }
+  }
+  for (const char* value : {"-1", "11"}) {
+    ParamSet closing;
+    closing.set("census_close_voxels", value);
+    try {
+      (void)DepParams::fromParams(closing);
+      FAIL() << value;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("census_close_voxels"), std::string::npos) << e.what();
     }
   }
 }

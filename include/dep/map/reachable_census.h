@@ -12,23 +12,53 @@ namespace dep {
 
 /// The space a robot box could still get to, as far as the map knows: a 6-connected flood from
 /// the robot's voxel through voxels (free or unknown) where the box centred on the voxel covers
-/// no occupied voxel, grown by the box and one voxel more (the surfaces next to it). This mirrors
+/// no occupied voxel (CensusOptions says how unknown voxels next to occupied ones and the grid's
+/// edge count), grown by the box and one voxel more (the surfaces next to it). This mirrors
 /// the coverage reference of docs/simulator.md with unknown voxels taken as possibly free, so
 /// `1 - unknown / region` estimates the coverage from the planner's own map. Unknown space
 /// sealed off by seen surfaces, or behind gaps narrower than the box, is left out; an unseen
-/// patch of a surface as large as the box lets the flood through to whatever lies behind it (the
-/// inside of a solid, say), so the estimate errs low.
+/// patch of a surface larger than the closing seals lets the flood through to whatever lies
+/// behind it (the inside of a solid, say), so the estimate errs low.
 struct ReachableCensus {
   bool valid = false;        ///< false if no voxel next to the robot's is known free and clear
   std::int64_t region = 0;   ///< voxels of the grown region
   std::int64_t unknown = 0;  ///< its unknown voxels
   std::int64_t reached = 0;  ///< voxels the box centre reached
+  /// With CensusOptions::report_sealed: the region the census has without the closing and the
+  /// grid rule (the open region), its unknown voxels, the voxels of it this region leaves out
+  /// and how many of those are known free.
+  std::int64_t open_region = 0;
+  std::int64_t open_unknown = 0;
+  std::int64_t sealed = 0;
+  std::int64_t sealed_free = 0;
 
   /// 1 - unknown / region (0 when not valid).
   [[nodiscard]] double knownFraction() const {
     return valid && region > 0 ? 1.0 - static_cast<double>(unknown) / static_cast<double>(region)
                                : 0.0;
   }
+  /// The same for the open region (0 without report_sealed).
+  [[nodiscard]] double openKnownFraction() const {
+    return valid && open_region > 0
+               ? 1.0 - static_cast<double>(open_unknown) / static_cast<double>(open_region)
+               : 0.0;
+  }
+};
+
+/// How the census reads the map.
+struct CensusOptions {
+  /// Unknown voxels within this many voxels (in each axis) of an occupied one count as occupied:
+  /// a surface seen in part is taken to go on over its unseen edge. This seals unseen patches of
+  /// a surface up to twice as wide (the floor under the start, a strip of rock wall seen edge-on),
+  /// which otherwise let the flood into the inside of solids and everything behind them. Known
+  /// free voxels are never closed, so a doorway that has been seen through stays open. 0 = off.
+  int close_unknown_voxels = 1;
+  /// The box must lie inside the grid, as the planners' collision checker requires; otherwise a
+  /// box half below the floor's voxel layer would slip under walls.
+  bool box_inside_grid = true;
+  /// Also take the census without the closing and the grid rule, and report what they cut off
+  /// (ReachableCensus::sealed, sealed_free). Doubles the cost.
+  bool report_sealed = false;
 };
 
 /// Buffers a caller keeps between censuses of the same map, so that each does not allocate (and
@@ -37,13 +67,16 @@ struct CensusScratch {
   std::vector<std::uint8_t> mask;
   std::vector<std::uint8_t> tmp;
   std::vector<std::int32_t> queue;
+  std::vector<std::uint8_t> open;  ///< the open region, with report_sealed
 };
 
 /// O(grid voxels): separable dilations and one flood fill.
 [[nodiscard]] ReachableCensus censusReachable(const OccupancyMap& map, const Vec3& robot_m,
-                                              const Vec3& box_half_m, CensusScratch& scratch);
+                                              const Vec3& box_half_m, CensusScratch& scratch,
+                                              const CensusOptions& options = {});
 /// The same with buffers of its own.
 [[nodiscard]] ReachableCensus censusReachable(const OccupancyMap& map, const Vec3& robot_m,
-                                              const Vec3& box_half_m);
+                                              const Vec3& box_half_m,
+                                              const CensusOptions& options = {});
 
 }  // namespace dep

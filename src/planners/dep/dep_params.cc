@@ -50,6 +50,8 @@ void visit(DepParams& p, const FieldVisitor& v) {
   v.real("low_yield_fraction", p.low_yield_fraction);
   v.real("low_yield_radius_m", p.low_yield_radius_m);
   v.real("complete_known_fraction", p.complete_known_fraction);
+  v.integer("census_close_voxels", p.census_close_voxels);
+  v.real("census_dark_fraction", p.census_dark_fraction);
   v.real("goal_vertical_extra_m", p.goal_vertical_extra_m);
   v.flag("refine", p.refine);
   v.real("optimizer.weight_time", p.optimizer.weight_time);
@@ -149,6 +151,13 @@ void DepParams::validate(const std::string& prefix) const {
   if (!(complete_known_fraction >= 0.0 && complete_known_fraction <= 1.0))
     throw ConfigError(f + "complete_known_fraction",
                       "must be in [0, 1], got " + text(complete_known_fraction));
+  requireFinite(census_dark_fraction, f + "census_dark_fraction");
+  if (!(census_dark_fraction >= 0.0 && census_dark_fraction <= 1.0))
+    throw ConfigError(f + "census_dark_fraction",
+                      "must be in [0, 1], got " + text(census_dark_fraction));
+  if (census_close_voxels < 0 || census_close_voxels > 10)
+    throw ConfigError(f + "census_close_voxels",
+                      "must be in [0, 10], got " + std::to_string(census_close_voxels));
   optimizer.validate(f + "optimizer");
   threat.validate(f + "threat");
   requirePositive(evade_radius_m, f + "evade_radius_m");

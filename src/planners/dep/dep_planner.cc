@@ -973,6 +973,10 @@ PlanningResult DepPlanner::plan(const PlanningRequest& request, const Terminatio
   if (stats_.census.valid) {
     r.stats.emplace_back("region", static_cast<double>(stats_.census.region));
     r.stats.emplace_back("region_unknown", static_cast<double>(stats_.census.unknown));
+    r.stats.emplace_back("open_region", static_cast<double>(stats_.census.open_region));
+    r.stats.emplace_back("open_region_unknown", static_cast<double>(stats_.census.open_unknown));
+    r.stats.emplace_back("sealed", static_cast<double>(stats_.census.sealed));
+    r.stats.emplace_back("sealed_free", static_cast<double>(stats_.census.sealed_free));
   }
   if (stats_.judged) {
     r.stats.emplace_back("outing_gain", stats_.outing_gain);
@@ -1018,16 +1022,29 @@ PlanningResult DepPlanner::explore(const PlanningRequest& request,
   }
   // What the map says is left. Most of a run's last per cent comes in long trips for a few
   // voxels each; when the map says little is left, stop rather than fly them.
-  stats_.census = censusReachable(*context_.map, request.current.position_m,
-                                  0.5 * context_.robot.size_m, census_scratch_);
-  if (params_.complete_known_fraction > 0.0 && stats_.census.valid &&
-      stats_.census.knownFraction() >= params_.complete_known_fraction) {
+  CensusOptions census_options;
+  census_options.close_unknown_voxels = params_.census_close_voxels;
+  census_options.report_sealed = true;
+  const ReachableCensus& census = stats_.census =
+      censusReachable(*context_.map, request.current.position_m, 0.5 * context_.robot.size_m,
+                      census_scratch_, census_options);
+  // The closing may only end a run where what it cut off is dark, space no ray has entered (the
+  // inside of a solid, the outside of a tunnel); where the camera has seen into it (a passage
+  // whose mouth narrowed), the open census has the say.
+  const bool dark = static_cast<double>(census.sealed_free) <=
+                    params_.census_dark_fraction * static_cast<double>(census.sealed);
+  const bool closed_done = dark && census.knownFraction() >= params_.complete_known_fraction;
+  const bool open_done = census.openKnownFraction() >= params_.complete_known_fraction;
+  if (params_.complete_known_fraction > 0.0 && census.valid && (closed_done || open_done)) {
     r.status = PlanningStatus::kComplete;
-    char line[160];
+    const bool closed = closed_done && !open_done;
+    char line[200];
     std::snprintf(line, sizeof(line),
-                  "%.1f %% of the reachable space is known (at least %.1f %%); %lld voxels left",
-                  100.0 * stats_.census.knownFraction(), 100.0 * params_.complete_known_fraction,
-                  static_cast<long long>(stats_.census.unknown));
+                  "%.1f %% of the reachable space is known (at least %.1f %%%s); %lld voxels left",
+                  100.0 * (closed ? census.knownFraction() : census.openKnownFraction()),
+                  100.0 * params_.complete_known_fraction,
+                  closed ? ", unseen gaps in surfaces closed" : "",
+                  static_cast<long long>(closed ? census.unknown : census.open_unknown));
     r.message = line;
     return r;
   }

@@ -127,6 +127,15 @@ struct DepParams {
   /// within 0.5-2 points below the true coverage in 8 of 12 scenarios, and far below it where
   /// unseen surfaces open the flood to the space behind them, so there it never fires).
   double complete_known_fraction = 0.955;
+  /// The census takes unknown voxels within this many voxels of an occupied one as occupied
+  /// (CensusOptions::close_unknown_voxels), in [0, 10], default 1: an unseen patch of a floor or
+  /// a wall no more than two voxels across then does not open the inside of a solid to the
+  /// estimate (docs/dep-planner.md).
+  int census_close_voxels = 1;
+  /// The closed census may end a run only if at most this fraction of what the closing and the
+  /// grid rule cut off is known free (dark: space no ray has entered, the inside of a solid); in
+  /// [0, 1], default 0.01. Otherwise only the open census counts (docs/dep-planner.md).
+  double census_dark_fraction = 0.01;
   /// A goal needs this much room beyond the safety margin above and below the bare robot box,
   /// free of occupied voxels (as CollisionParams::vertical_extra_m, for goals only; sideways the
   /// bare box is enough) [m], default 0.1; 0 turns it off. A goal just over a wall or fence top
