@@ -68,6 +68,7 @@ ReachableCensus regionOf(const OccupancyMap& map, const Vec3& robot_m, const Vec
   const std::uint8_t* s = map.stateData();
   constexpr auto kUnknown = static_cast<std::uint8_t>(VoxelState::kUnknown);
   constexpr auto kOccupied = static_cast<std::uint8_t>(VoxelState::kOccupied);
+  constexpr auto kFree = static_cast<std::uint8_t>(VoxelState::kFree);
   const auto n = static_cast<std::size_t>(g.count());
   std::vector<std::uint8_t>& blocked = scratch.mask;
   std::vector<std::uint8_t>& tmp = scratch.tmp;
@@ -85,7 +86,7 @@ ReachableCensus regionOf(const OccupancyMap& map, const Vec3& robot_m, const Vec
       for (std::int64_t y = 1; y < g.ny - 1; ++y) {
         std::uint8_t* out = blocked.data() + g.at(1, y, z);
         for (std::int64_t x = 0; x < g.nx - 2; ++x, ++k)
-          if (out[x] && s[k] != kUnknown && s[k] != kOccupied) out[x] = 0;
+          if (s[k] == kFree) out[x] = 0;  // only unknown voxels are closed
       }
   }
   // The padding walls the flood in. Set before the box dilation, it also keeps the box inside

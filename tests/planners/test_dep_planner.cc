@@ -648,6 +648,18 @@ TEST(DepPlanner, EscapeScoreCountsLanesSidewaysAndOverHeads) {
   EXPECT_GT(hover(aside).clearance, hover(in_lane).clearance);
 }
 
+// Setting `key` to `value` alone is refused with an error naming `field`.
+void expectRejected(const std::string& key, const std::string& value, const std::string& field) {
+  ParamSet set;
+  set.set(key, value);
+  try {
+    (void)DepParams::fromParams(set);
+    ADD_FAILURE() << key << " = " << value << " was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+  }
+}
+
 TEST(DepPlanner, ParamsRoundTripAndErrorsNameTheField) {
   DepParams p;
   p.d_min_m = 0.7;
@@ -666,73 +678,25 @@ TEST(DepPlanner, ParamsRoundTripAndErrorsNameTheField) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("d_mni_m"), std::string::npos) << e.what();
   }
-  ParamSet inverted;
-  inverted.set("d_max_m", "0.5");
-  try {
-    (void)DepParams::fromParams(inverted);
-    FAIL();
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("dep.d_max_m"), std::string::npos) << e.what();
-  }
+  expectRejected("d_max_m", "0.5", "dep.d_max_m");  // below d_min_m
   p.evade.speed_spread = 0.25;
   EXPECT_DOUBLE_EQ(DepParams::fromParams(p.toParams()).evade.speed_spread, 0.25);
-  ParamSet spread;
-  spread.set("evade.speed_spread", "1.5");
-  try {
-    (void)DepParams::fromParams(spread);
-    FAIL();
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("dep.evade.speed_spread"), std::string::npos) << e.what();
-  }
-  ParamSet flat;
-  flat.set("evade.vertical_gap_m", "0");  // it divides the vertical zone: must be positive
-  try {
-    (void)DepParams::fromParams(flat);
-    FAIL();
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("dep.evade.vertical_gap_m"), std::string::npos)
-        << e.what();
-  }
-  ParamSet never;
-  never.set("explore_every_s", "-1");
-  EXPECT_THROW((void)DepParams::fromParams(never), ConfigError);
+  expectRejected("evade.speed_spread", "1.5", "dep.evade.speed_spread");
+  // It divides the vertical zone: must be positive.
+  expectRejected("evade.vertical_gap_m", "0", "dep.evade.vertical_gap_m");
+  expectRejected("explore_every_s", "-1", "dep.explore_every_s");
   p.complete_known_fraction = 0.97;
   EXPECT_DOUBLE_EQ(DepParams::fromParams(p.toParams()).complete_known_fraction, 0.97);
-  for (const char* value : {"-0.01", "1.5", "nan"}) {
-    ParamSet open;
-    open.set("complete_known_fraction", value);
-    try {
-      (void)DepParams::fromParams(open);
-      FAIL() << value;
-    } catch (const ConfigError& e) {
-      EXPECT_NE(std::string(e.what()).find("complete_known_fraction"), std::string::npos)
-          << e.what();
-    }
-  }
+  for (const char* value : {"-0.01", "1.5", "nan"})
+    expectRejected("complete_known_fraction", value, "complete_known_fraction");
   p.census_close_voxels = 2;
   p.census_dark_fraction = 0.05;
   EXPECT_EQ(DepParams::fromParams(p.toParams()).census_close_voxels, 2);
   EXPECT_DOUBLE_EQ(DepParams::fromParams(p.toParams()).census_dark_fraction, 0.05);
-  for (const char* value : {"-0.1", "2", "nan"}) {
-    ParamSet dark;
-    dark.set("census_dark_fraction", value);
-    try {
-      (void)DepParams::fromParams(dark);
-      FAIL() << value;
-    } catch (const ConfigError& e) {
-      EXPECT_NE(std::string(e.what()).find("census_dark_fraction"), std::string::npos) << e.what();
-    }
-  }
-  for (const char* value : {"-1", "11"}) {
-    ParamSet closing;
-    closing.set("census_close_voxels", value);
-    try {
-      (void)DepParams::fromParams(closing);
-      FAIL() << value;
-    } catch (const ConfigError& e) {
-      EXPECT_NE(std::string(e.what()).find("census_close_voxels"), std::string::npos) << e.what();
-    }
-  }
+  for (const char* value : {"-0.1", "2", "nan"})
+    expectRejected("census_dark_fraction", value, "census_dark_fraction");
+  for (const char* value : {"-1", "11"})
+    expectRejected("census_close_voxels", value, "dep.census_close_voxels");
 }
 
 }  // namespace
