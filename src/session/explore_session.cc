@@ -571,6 +571,8 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
       cause.tracked_before =
           last_tracked_s[w] && e.time_s - *last_tracked_s[w] <= kTrackedBeforeWindow_s + kTimeEps;
       cause.first_seen_s = track_first_seen_s[w];
+      cause.last_tracked_s = last_tracked_s[w];
+      if (last_in_view_s[w] >= 0.0) cause.last_in_view_s = last_in_view_s[w];
       ex.dynamic_collision_causes.push_back(cause);
     }
     if (frame) {

@@ -98,6 +98,8 @@ void addExploreMetrics(const ExploreRecord& e, Json& j) {
     cj["walker_position"] = vec3(c.walker_position_m);
     cj["tracked_before"] = c.tracked_before;
     cj["first_seen_s"] = optNumber(c.first_seen_s);
+    cj["last_tracked_s"] = optNumber(c.last_tracked_s);
+    cj["last_in_view_s"] = optNumber(c.last_in_view_s);
     causes.push_back(cj);
   }
   j["dynamic_collision_causes"] = causes;

@@ -346,11 +346,21 @@ walkers:
   if (c.tracked_before) {
     ASSERT_TRUE(c.first_seen_s.has_value());
     EXPECT_LE(*c.first_seen_s, c.time_s);
+    ASSERT_TRUE(c.last_tracked_s.has_value());
+    EXPECT_GE(*c.last_tracked_s, c.time_s - 3.0 - 1e-9);
+  }
+  if (c.last_tracked_s) {
+    EXPECT_LE(*c.last_tracked_s, c.time_s);
+  }
+  if (c.last_in_view_s) {
+    EXPECT_LE(*c.last_in_view_s, c.time_s);
   }
   const auto j = nlohmann::json::parse(metricsJson(rec, "{}"));
   ASSERT_EQ(j["dynamic_collision_causes"].size(), 1u);
   EXPECT_EQ(j["dynamic_collision_causes"][0]["walker"], 0);
   EXPECT_TRUE(j["dynamic_collision_causes"][0]["tracked_before"].is_boolean());
+  EXPECT_TRUE(j["dynamic_collision_causes"][0].contains("last_tracked_s"));
+  EXPECT_TRUE(j["dynamic_collision_causes"][0].contains("last_in_view_s"));
 }
 
 TEST(ExploreSession, BadParametersNameTheKeyAndSource) {

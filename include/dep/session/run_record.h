@@ -63,6 +63,11 @@ struct DynamicCollisionCause {
   /// TrackedObstacle::first_seen_s of the last confirmed track matched to this walker before the
   /// contact, if any was.
   std::optional<double> first_seen_s;
+  /// Last frame time a confirmed track matched this walker before the contact, if any did.
+  std::optional<double> last_tracked_s;
+  /// Last frame time the walker was in the camera's view (enough returns on it) before the
+  /// contact, if it ever was.
+  std::optional<double> last_in_view_s;
 };
 
 /// What an exploration run adds to a RunRecord (mode "explore").
