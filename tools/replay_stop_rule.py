@@ -1,18 +1,14 @@
 #!/usr/bin/env python3
 """Replays DEP's coverage-estimate stop on recorded `dep explore` runs.
 
-Usage: tools/replay_stop_rule.py DIR [--threshold F] [--dark-fraction D] [--rule lit|whole]
-                                     [--stat NAME] [--runs]
+Usage: tools/replay_stop_rule.py DIR [--threshold F] [--dark-fraction D] [--stat NAME] [--runs]
   DIR holds DIR/<scenario>/<seed>/{metrics.json,timing.json,coverage.csv}, as written by
   scripts/explore-targets.sh or `dep explore --out DIR/<scenario>/<seed>`.
 
 Every DEP iteration records its census of the map in timing.json (`region`, `region_unknown`,
-`open_region`, `open_region_unknown`, `sealed`, `sealed_free`, `lit_region`,
-`lit_region_unknown`; docs/explore.md). The known fraction is DEP's (--rule lit): the open
-census's or the lit one's, whichever is higher. The lit census is the closed one plus every
-component of what the closing sealed off that is not dark (more than D of it known free); D is
-fixed when the run is recorded. --rule whole replays session 9's rule: the open census, or the
-closed one where at most D of the sealed part as a whole is known free. A stop changes nothing before it fires, so ending each run at the first
+`open_region`, `open_region_unknown`, `sealed`, `sealed_free`; docs/explore.md). The known
+fraction is DEP's: the open census's, or the closed one's where at most D of what the closing
+sealed off is known free. A stop changes nothing before it fires, so ending each run at the first
 iteration whose known fraction reaches the threshold gives exactly
 what a run with that threshold would have done, as long as it fires no later than the recorded
 end. Runs that ended at the recorded threshold without the replayed one firing are marked
@@ -37,12 +33,8 @@ def fraction(stats, name):
     return 1.0 - stats[name + "_unknown"] / region
 
 
-def known_fraction(stats, name, dark_fraction, rule="lit"):
-    """DEP's stop rule. "lit": the open census or the lit one (the closed census plus the sealed
-    components that are not dark), whichever is higher; "whole": the open census, or the closed
-    one where the sealed part as a whole is dark (session 9's rule)."""
-    if rule == "lit" and "lit_region" in stats and name == "region":
-        return max(fraction(stats, "open_region") or 0.0, fraction(stats, "lit_region") or 0.0)
+def known_fraction(stats, name, dark_fraction):
+    """DEP's stop rule: the open census, or the closed one where what it sealed off is dark."""
     closed = fraction(stats, name)
     if closed is None or "open_region" not in stats:
         return closed  # a run recorded before the open census
@@ -51,7 +43,7 @@ def known_fraction(stats, name, dark_fraction, rule="lit"):
     return max(open_ or 0.0, closed if dark else 0.0)
 
 
-def replay(run_dir, threshold, name, recorded_threshold, dark_fraction, rule):
+def replay(run_dir, threshold, name, recorded_threshold, dark_fraction):
     metrics = json.load(open(run_dir / "metrics.json"))
     calls = json.load(open(run_dir / "timing.json"))["plan_calls"]
     coverage = [(float(r["time_s"]), float(r["coverage"]))
@@ -63,7 +55,7 @@ def replay(run_dir, threshold, name, recorded_threshold, dark_fraction, rule):
     iterations = [c for c in calls if not c["replan"]]
     stop = None
     for c in iterations:
-        f = known_fraction(c["stats"], name, dark_fraction, rule)
+        f = known_fraction(c["stats"], name, dark_fraction)
         if f is not None and f >= threshold:
             stop = c["time_s"] + c["charged_s"]
             break
@@ -71,8 +63,7 @@ def replay(run_dir, threshold, name, recorded_threshold, dark_fraction, rule):
     if stop is not None and stop <= end + 1e-6:
         end, status = stop, "complete"
     elif status == "complete" and iterations:
-        f = known_fraction(iterations[-1]["stats"], "region", dark_fraction, recorded_rule(
-            iterations[-1]["stats"]))
+        f = known_fraction(iterations[-1]["stats"], "region", dark_fraction)
         inexact = f is not None and recorded_threshold > 0 and f >= recorded_threshold
     flown = [(t, c) for t, c in coverage if t <= end + 1e-9] or [(0.0, 0.0)]
     final = flown[-1][1]
@@ -89,18 +80,12 @@ def replay(run_dir, threshold, name, recorded_threshold, dark_fraction, rule):
     }
 
 
-def recorded_rule(stats):
-    """The rule a run was recorded with: "lit" once the lit census is recorded."""
-    return "lit" if "lit_region" in stats else "whole"
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("dir")
     ap.add_argument("--threshold", type=float, default=0.955)
     ap.add_argument("--stat", default="region")
     ap.add_argument("--dark-fraction", type=float, default=0.01)
-    ap.add_argument("--rule", choices=["lit", "whole"], default="lit")
     ap.add_argument("--runs", action="store_true")
     args = ap.parse_args()
     root = Path(args.dir)
@@ -109,8 +94,7 @@ def main():
         run_dir = m.parent
         dep_params = json.load(open(m)).get("params", {}).get("dep", {})
         recorded = dep_params.get("complete_known_fraction", 0.0)
-        r = replay(run_dir, args.threshold, args.stat, float(recorded), args.dark_fraction,
-                   args.rule)
+        r = replay(run_dir, args.threshold, args.stat, float(recorded), args.dark_fraction)
         table.setdefault(run_dir.parent.name, []).append((run_dir.name, r))
         if args.runs:
             print(f"{run_dir.parent.name} {run_dir.name}: coverage {r['coverage']:.3f}, late "

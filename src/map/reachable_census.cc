@@ -179,8 +179,8 @@ ReachableCensus censusReachable(const OccupancyMap& map, const Vec3& robot_m,
   if (!options.report_sealed || !narrowed) {
     ReachableCensus c = regionOf(map, robot_m, box_half_m, scratch, options);
     if (options.report_sealed) {
-      c.open_region = c.lit_region = c.region;
-      c.open_unknown = c.lit_unknown = c.unknown;
+      c.open_region = c.region;
+      c.open_unknown = c.unknown;
     }
     return c;
   }
@@ -193,63 +193,23 @@ ReachableCensus censusReachable(const OccupancyMap& map, const Vec3& robot_m,
   if (!wide.valid || !c.valid) return c;
   c.open_region = wide.region;
   c.open_unknown = wide.unknown;
-  // What the narrowing cut off: in the open region, not in this one. scratch.open becomes the
-  // sealed mask (1 = sealed, 0 elsewhere, padding included, so the labelling needs no bounds
-  // checks).
+  // What the narrowing cut off: in the open region, not in this one.
   const VoxelBlockRange& range = map.range();
   const std::uint8_t* s = map.stateData();
   constexpr auto kFree = static_cast<std::uint8_t>(VoxelState::kFree);
-  constexpr auto kUnknown = static_cast<std::uint8_t>(VoxelState::kUnknown);
-  const Padded g{range.dims.x() + 2, range.dims.y() + 2, range.dims.z() + 2};
-  std::uint8_t* sealed = scratch.open.data();
-  const std::uint8_t* closed = scratch.mask.data();
-  for (std::int64_t z = 0; z < g.nz; ++z)
-    for (std::int64_t y = 0; y < g.ny; ++y) {
-      std::uint8_t* row = sealed + g.at(0, y, z);
-      const std::uint8_t* in = closed + g.at(0, y, z);
-      const bool pad = z == 0 || z == g.nz - 1 || y == 0 || y == g.ny - 1;
-      for (std::int64_t x = 0; x < g.nx; ++x) {
-        row[x] = !pad && x > 0 && x < g.nx - 1 && row[x] && !in[x] ? 1 : 0;
+  const std::int64_t nx = range.dims.x() + 2, ny = range.dims.y() + 2;
+  std::int64_t k = 0;
+  for (std::int64_t z = 1; z <= range.dims.z(); ++z)
+    for (std::int64_t y = 1; y <= range.dims.y(); ++y) {
+      const std::int64_t row = (z * ny + y) * nx + 1;
+      const std::uint8_t* a = scratch.open.data() + row;
+      const std::uint8_t* b = scratch.mask.data() + row;
+      for (std::int64_t x = 0; x < range.dims.x(); ++x, ++k) {
+        if (!a[x] || b[x]) continue;
+        ++c.sealed;
+        c.sealed_free += s[k] == kFree ? 1 : 0;
       }
     }
-  // Padded index -> map state, for the sealed voxels only.
-  const auto state = [&](std::int64_t p) {
-    const std::int64_t x = p % g.nx, y = (p / g.nx) % g.ny, z = p / (g.nx * g.ny);
-    return s[((z - 1) * range.dims.y() + (y - 1)) * range.dims.x() + (x - 1)];
-  };
-  c.lit_region = c.region;
-  c.lit_unknown = c.unknown;
-  const std::int64_t steps[6] = {1, -1, g.nx, -g.nx, g.nx * g.ny, -g.nx * g.ny};
-  std::vector<std::int32_t>& members = scratch.members;
-  for (std::int64_t p0 = 0; p0 < g.count(); ++p0) {
-    if (sealed[p0] != 1) continue;
-    // One component, breadth first; its voxels are marked 2 as they are queued.
-    members.clear();
-    members.push_back(static_cast<std::int32_t>(p0));
-    sealed[p0] = 2;
-    std::int64_t free = 0, unknown = 0;
-    for (std::size_t i = 0; i < members.size(); ++i) {
-      const std::int64_t p = members[i];
-      const std::uint8_t st = state(p);
-      free += st == kFree ? 1 : 0;
-      unknown += st == kUnknown ? 1 : 0;
-      for (const std::int64_t d : steps) {
-        if (sealed[p + d] != 1) continue;
-        sealed[p + d] = 2;
-        members.push_back(static_cast<std::int32_t>(p + d));
-      }
-    }
-    const auto size = static_cast<std::int64_t>(members.size());
-    ++c.sealed_components;
-    c.sealed += size;
-    c.sealed_free += free;
-    if (static_cast<double>(free) <= options.dark_fraction * static_cast<double>(size)) {
-      ++c.dark_components;
-    } else {
-      c.lit_region += size;
-      c.lit_unknown += unknown;
-    }
-  }
   return c;
 }
 

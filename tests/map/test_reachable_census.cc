@@ -116,8 +116,6 @@ ReachableCensus reachableOracle(const OccupancyMap& map, const Vec3& robot_m, co
 TEST(ReachableCensus, MatchesADirectFloodOnRandomMaps) {
   Rng rng(5);
   int valid = 0;
-  constexpr double kDarkFractions[4] = {0.0, 0.1, 0.3, 0.6};
-  std::int64_t dark_seen = 0, lit_seen = 0;
   for (int trial = 0; trial < 48; ++trial) {
     const Aabb bounds{Vec3(0, 0, 0), Vec3(2.0, 1.6 + 0.2 * (trial % 2), 1.0 + 0.2 * (trial % 3))};
     OccupancyMap map(OccupancyMapParams{}, bounds);
@@ -143,7 +141,6 @@ TEST(ReachableCensus, MatchesADirectFloodOnRandomMaps) {
     // What the closing and the grid rule cut off: the open region's voxels outside this one.
     CensusOptions reporting = options;
     reporting.report_sealed = true;
-    reporting.dark_fraction = kDarkFractions[trial % 4];
     const ReachableCensus both = censusReachable(map, robot, half, reporting);
     std::set<std::array<int, 3>> open_set, narrow_set;
     const ReachableCensus open =
@@ -160,48 +157,8 @@ TEST(ReachableCensus, MatchesADirectFloodOnRandomMaps) {
     }
     EXPECT_EQ(both.sealed, sealed) << trial;
     EXPECT_EQ(both.sealed_free, sealed_free) << trial;
-    // The sealed set's 6-connected components; the lit region adds the ones not dark.
-    std::set<std::array<int, 3>> left;
-    for (const auto& a : open_set)
-      if (narrow_set.count(a) == 0) left.insert(a);
-    std::int64_t components = 0, dark = 0;
-    std::int64_t lit_region = want.region, lit_unknown = want.unknown;
-    while (!left.empty()) {
-      std::vector<std::array<int, 3>> part{*left.begin()};
-      left.erase(left.begin());
-      for (std::size_t i = 0; i < part.size(); ++i) {
-        for (int axis = 0; axis < 3; ++axis)
-          for (const int step : {-1, 1}) {
-            std::array<int, 3> n = part[i];
-            n[static_cast<std::size_t>(axis)] += step;
-            if (left.erase(n) != 0) part.push_back(n);
-          }
-      }
-      std::int64_t free = 0, unknown = 0;
-      for (const auto& a : part) {
-        const VoxelState st = map.state(VoxelIndex(a[0], a[1], a[2]));
-        free += st == VoxelState::kFree ? 1 : 0;
-        unknown += st == VoxelState::kUnknown ? 1 : 0;
-      }
-      ++components;
-      if (static_cast<double>(free) <= reporting.dark_fraction * static_cast<double>(part.size())) {
-        ++dark;
-      } else {
-        lit_region += static_cast<std::int64_t>(part.size());
-        lit_unknown += unknown;
-      }
-    }
-    EXPECT_EQ(both.sealed_components, components) << trial;
-    EXPECT_EQ(both.dark_components, dark) << trial;
-    EXPECT_EQ(both.lit_region, lit_region) << trial;
-    EXPECT_EQ(both.lit_unknown, lit_unknown) << trial;
-    dark_seen += dark;
-    lit_seen += components - dark;
   }
   EXPECT_GE(valid, 24) << "too few trials had a clear start";
-  // Both outcomes occur, so the classification is tested both ways.
-  EXPECT_GT(dark_seen, 0);
-  EXPECT_GT(lit_seen, 0);
 }
 
 TEST(ReachableCensus, AGapNarrowerThanTheBoxKeepsTheRoomBehindItOut) {

@@ -31,26 +31,11 @@ struct ReachableCensus {
   std::int64_t open_unknown = 0;
   std::int64_t sealed = 0;
   std::int64_t sealed_free = 0;
-  /// With report_sealed: the sealed voxels fall into 6-connected components; a component is dark
-  /// if at most CensusOptions::dark_fraction of its voxels are known free (no ray has entered it:
-  /// the inside of a solid, the outside of a tunnel). The lit region is this region plus every
-  /// sealed component that is not dark (a strip the closing cut off but the camera has looked
-  /// into is still space to explore), with its unknown voxels.
-  std::int64_t sealed_components = 0;
-  std::int64_t dark_components = 0;
-  std::int64_t lit_region = 0;
-  std::int64_t lit_unknown = 0;
 
   /// 1 - unknown / region (0 when not valid).
   [[nodiscard]] double knownFraction() const {
     return valid && region > 0 ? 1.0 - static_cast<double>(unknown) / static_cast<double>(region)
                                : 0.0;
-  }
-  /// The same for the lit region (0 without report_sealed).
-  [[nodiscard]] double litKnownFraction() const {
-    return valid && lit_region > 0
-               ? 1.0 - static_cast<double>(lit_unknown) / static_cast<double>(lit_region)
-               : 0.0;
   }
   /// The same for the open region (0 without report_sealed).
   [[nodiscard]] double openKnownFraction() const {
@@ -74,9 +59,6 @@ struct CensusOptions {
   /// Also take the census without the closing and the grid rule, and report what they cut off
   /// (ReachableCensus::sealed, sealed_free). Doubles the cost.
   bool report_sealed = false;
-  /// With report_sealed: a sealed component at most this fraction of which is known free is
-  /// dark (left out of the lit region), in [0, 1].
-  double dark_fraction = 0.01;
 };
 
 /// Buffers a caller keeps between censuses of the same map, so that each does not allocate (and
@@ -85,12 +67,10 @@ struct CensusScratch {
   std::vector<std::uint8_t> mask;
   std::vector<std::uint8_t> tmp;
   std::vector<std::int32_t> queue;
-  std::vector<std::uint8_t> open;     ///< the open region, with report_sealed
-  std::vector<std::int32_t> members;  ///< one sealed component's voxels, with report_sealed
+  std::vector<std::uint8_t> open;  ///< the open region, with report_sealed
 };
 
-/// O(grid voxels): separable dilations and one flood fill (two, and a labelling of the sealed
-/// voxels, with report_sealed).
+/// O(grid voxels): separable dilations and one flood fill.
 [[nodiscard]] ReachableCensus censusReachable(const OccupancyMap& map, const Vec3& robot_m,
                                               const Vec3& box_half_m, CensusScratch& scratch,
                                               const CensusOptions& options = {});

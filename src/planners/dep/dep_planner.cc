@@ -977,10 +977,6 @@ PlanningResult DepPlanner::plan(const PlanningRequest& request, const Terminatio
     r.stats.emplace_back("open_region_unknown", static_cast<double>(stats_.census.open_unknown));
     r.stats.emplace_back("sealed", static_cast<double>(stats_.census.sealed));
     r.stats.emplace_back("sealed_free", static_cast<double>(stats_.census.sealed_free));
-    r.stats.emplace_back("lit_region", static_cast<double>(stats_.census.lit_region));
-    r.stats.emplace_back("lit_region_unknown", static_cast<double>(stats_.census.lit_unknown));
-    r.stats.emplace_back("sealed_components", static_cast<double>(stats_.census.sealed_components));
-    r.stats.emplace_back("dark_components", static_cast<double>(stats_.census.dark_components));
   }
   if (stats_.judged) {
     r.stats.emplace_back("outing_gain", stats_.outing_gain);
@@ -1029,7 +1025,6 @@ PlanningResult DepPlanner::explore(const PlanningRequest& request,
   CensusOptions census_options;
   census_options.close_unknown_voxels = params_.census_close_voxels;
   census_options.report_sealed = true;
-  census_options.dark_fraction = params_.census_dark_fraction;
   const ReachableCensus& census = stats_.census =
       censusReachable(*context_.map, request.current.position_m, 0.5 * context_.robot.size_m,
                       census_scratch_, census_options);
