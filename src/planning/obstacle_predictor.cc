@@ -1,6 +1,8 @@
 #include "dep/planning/obstacle_predictor.h"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "dep/core/config_error.h"
 
@@ -22,12 +24,82 @@ const TrackedObstacle* conflictAt(const ObstaclePredictor& predictor, const Vec3
                                   const Vec3& half_m) {
   const Aabb robot(p - half_m, p + half_m);
   for (const TrackedObstacle& o : predictor.obstacles()) {
-    if (predictor.predictBox(o, time_s).intersects(robot)) return &o;
+    if (mayOverlap(predictor, o, robot, time_s)) return &o;
   }
   return nullptr;
 }
 
+// True if the 2D segment a-b meets the closed rectangle [lo, hi] (Liang-Barsky clipping).
+bool segmentMeetsRect(const Vec3& a, const Vec3& b, const Vec3& lo, const Vec3& hi) {
+  double t0 = 0.0, t1 = 1.0;
+  for (int k = 0; k < 2; ++k) {
+    const double d = b[k] - a[k];
+    if (std::abs(d) < 1e-12) {
+      if (a[k] < lo[k] || a[k] > hi[k]) return false;
+      continue;
+    }
+    double ta = (lo[k] - a[k]) / d, tb = (hi[k] - a[k]) / d;
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+// Distance in the plane from point p to the rectangle [lo, hi] (x and y only).
+double pointRectDistance(const Vec3& p, const Vec3& lo, const Vec3& hi) {
+  const double dx = std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()});
+  const double dy = std::max({lo.y() - p.y(), 0.0, p.y() - hi.y()});
+  return std::hypot(dx, dy);
+}
+
+// Distance in the plane from point p to the segment a-b.
+double pointSegmentDistance(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Eigen::Vector2d ab = (b - a).head<2>();
+  const Eigen::Vector2d ap = (p - a).head<2>();
+  const double len2 = ab.squaredNorm();
+  const double s = len2 > 0.0 ? std::clamp(ap.dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (ap - s * ab).norm();
+}
+
 }  // namespace
+
+std::pair<Vec3, Vec3> ghostSpanAt(const TrackedObstacle& o, double time_s) {
+  if (!o.ghost) return {o.position_m, o.position_m};
+  const GhostLane& g = *o.ghost;
+  const double grow = g.spread_mps * std::max(0.0, time_s - o.stamp_s);
+  const double lo = std::max(g.min_m, g.lo_m - grow);
+  const double hi = std::min(g.max_m, g.hi_m + grow);
+  return {o.position_m + std::min(lo, hi) * g.direction, o.position_m + hi * g.direction};
+}
+
+Eigen::Vector2d ghostSeparation(const TrackedObstacle& ghost, const Aabb& box, double time_s) {
+  const auto [a, b] = ghostSpanAt(ghost, time_s);
+  const Vec3 lo = box.min - ghost.half_extent_m;
+  const Vec3 hi = box.max + ghost.half_extent_m;
+  const double dz = std::max({lo.z() - a.z(), 0.0, a.z() - hi.z()});
+  if (segmentMeetsRect(a, b, lo, hi)) return {0.0, dz};
+  // Apart: the nearest points are an end of the segment or a corner of the rectangle.
+  double d = std::min(pointRectDistance(a, lo, hi), pointRectDistance(b, lo, hi));
+  for (const Vec3& c : {Vec3(lo.x(), lo.y(), 0.0), Vec3(lo.x(), hi.y(), 0.0),
+                        Vec3(hi.x(), lo.y(), 0.0), Vec3(hi.x(), hi.y(), 0.0)}) {
+    d = std::min(d, pointSegmentDistance(c, a, b));
+  }
+  return {d, dz};
+}
+
+bool mayOverlap(const ObstaclePredictor& predictor, const TrackedObstacle& o, const Aabb& robot,
+                double time_s) {
+  if (!o.ghost) return predictor.predictBox(o, time_s).intersects(robot);
+  // The body swept along the span meets the robot box iff the span meets the robot box grown
+  // by the body's half extents.
+  const auto [a, b] = ghostSpanAt(o, time_s);
+  const Vec3 lo = robot.min - o.half_extent_m;
+  const Vec3 hi = robot.max + o.half_extent_m;
+  if (a.z() < lo.z() || a.z() > hi.z()) return false;
+  return segmentMeetsRect(a, b, lo, hi);
+}
 
 void ThreatParams::validate(const std::string& prefix) const {
   requirePositive(horizon_s, prefix + ".horizon_s");

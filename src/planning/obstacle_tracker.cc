@@ -149,6 +149,13 @@ bool sameGeometry(const CameraParams& a, const CameraParams& b) {
 
 double xyDistance(const Vec3& a, const Vec3& b) { return std::hypot(a.x() - b.x(), a.y() - b.y()); }
 
+// A ghost's lane runs the way its track walked over its last kGhostWindow_s [s] of observations,
+// if that was at least kGhostMinWalk_m [m]; otherwise it leaves none.
+constexpr double kGhostWindow_s = 3.0;
+constexpr double kGhostMinWalk_m = 0.6;
+// Spacing of the points at which a ghost's interval is tested for being seen clear [m].
+constexpr double kGhostSample_m = 0.2;
+
 // Distance in the xy plane from p to the segment [a, b].
 double xySegmentDistance(const Vec3& p, const Vec3& a, const Vec3& b) {
   const Eigen::Vector2d ab = (b - a).head<2>();
@@ -210,6 +217,12 @@ void ObstacleTrackerParams::validate(const std::string& prefix) const {
   requireInRange(merge_distance_m, 0.0, 10.0, p + "merge_distance_m");
   requireInRange(uncertainty_growth_mps, 0.0, 100.0, p + "uncertainty_growth_mps");
   requireInRange(max_uncertainty_growth_m, 0.0, 100.0, p + "max_uncertainty_growth_m");
+  requireInRange(ghost_timeout_s, 0.0, 3600.0, p + "ghost_timeout_s");
+  requireInRange(ghost_speed_factor, 0.0, 100.0, p + "ghost_speed_factor");
+  requireInRange(ghost_min_spread_mps, 0.0, 10.0, p + "ghost_min_spread_mps");
+  requireInRange(ghost_extend_m, 0.0, 1000.0, p + "ghost_extend_m");
+  requireInRange(ghost_lateral_m, 0.0, 10.0, p + "ghost_lateral_m");
+  requireInRange(ghost_clear_margin_m, 0.0, 10.0, p + "ghost_clear_margin_m");
 }
 
 DynamicObstacleTracker::DynamicObstacleTracker(const ObstacleTrackerParams& params)
@@ -225,11 +238,17 @@ const ObstacleTrackerParams& DynamicObstacleTracker::params() const { return par
 
 void DynamicObstacleTracker::clear() {
   tracks_.clear();
+  ghost_lanes_.clear();
+  ghosts_.clear();
   history_.clear();
   publish();
 }
 
 Aabb DynamicObstacleTracker::predictBox(const TrackedObstacle& o, double time_s) const {
+  if (o.ghost) {
+    const auto [a, b] = ghostSpanAt(o, time_s);
+    return {a.cwiseMin(b) - o.half_extent_m, a.cwiseMax(b) + o.half_extent_m};
+  }
   const double dt = std::max(0.0, time_s - o.stamp_s);
   const Vec3 c = o.position_m + o.velocity_mps * dt;
   const double g = std::min(params_.uncertainty_growth_mps * dt, params_.max_uncertainty_growth_m);
@@ -417,6 +436,151 @@ void DynamicObstacleTracker::publish() {
   for (const Track& t : tracks_) {
     all_.push_back(t.obs);
     if (t.obs.confirmed) confirmed_.push_back(t.obs);
+  }
+  // Both lists are in id order; so is their merge.
+  if (ghosts_.empty()) return;
+  std::vector<TrackedObstacle> tracks;
+  tracks.swap(confirmed_);
+  std::size_t i = 0, j = 0;
+  while (i < tracks.size() || j < ghosts_.size()) {
+    const bool take_track =
+        j == ghosts_.size() || (i < tracks.size() && tracks[i].id < ghosts_[j].id);
+    confirmed_.push_back(take_track ? tracks[i++] : ghosts_[j++]);
+  }
+}
+
+void DynamicObstacleTracker::spawnGhost(const Track& t, double now, const OccupancyMap& map) {
+  const TrackedObstacle& o = t.obs;
+  // The lane: the way the track walked over its last few seconds of observations. One that did
+  // not walk briskly leaves no ghost: slow tracks are mostly false detections on structure, and
+  // their headings are noise.
+  if (t.recent.empty()) return;
+  Vec3 walked = t.recent.back().second - t.recent.front().second;
+  walked.z() = 0.0;
+  if (walked.norm() < kGhostMinWalk_m) return;
+  const Vec3 u = walked.normalized();
+  const double s_first = (t.first_center_m - o.position_m).dot(u);
+  // How far the lane runs free from the last estimate, up to `limit`, in direction sign * u.
+  const double step = 0.5 * map.resolution();
+  const auto reach = [&](double limit, double sign) {
+    double s = 0.0;
+    while (s + step <= limit) {
+      const VoxelIndex v = map.lattice().indexOf(o.position_m + sign * (s + step) * u);
+      if (!map.contains(v) || map.state(v) == VoxelState::kOccupied) break;
+      s += step;
+    }
+    return s;
+  };
+  GhostLane lane;
+  lane.direction = u;
+  lane.max_m = reach(std::max(0.0, s_first) + params_.ghost_extend_m, 1.0);
+  lane.min_m = -reach(-std::min(0.0, s_first) + params_.ghost_extend_m, -1.0);
+  lane.spread_mps = std::min(
+      params_.max_speed_mps,
+      std::max(params_.ghost_min_spread_mps, params_.ghost_speed_factor * t.peak_speed_mps));
+  Ghost g;
+  g.base = o;
+  g.base.velocity_mps = Vec3::Zero();
+  g.base.half_extent_m += Vec3(params_.ghost_lateral_m, params_.ghost_lateral_m, 0.0);
+  g.base.ghost = lane;
+  // The interval is the last estimate at its stamp; updateGhosts grows it.
+  g.pieces.push_back({next_id_++, 0.0, 0.0});
+  g.expiry_s = now + params_.ghost_timeout_s;
+  ghost_lanes_.push_back(std::move(g));
+}
+
+void DynamicObstacleTracker::updateGhosts(const DepthImage& image, const CameraModel& camera,
+                                          const Isometry3& T_cw, double now) {
+  ghosts_.clear();
+  if (ghost_lanes_.empty()) return;
+  const int w = camera.width();
+  const int h = camera.height();
+  // True if the frame saw through world point p (see ghost_clear_margin_m).
+  const auto clearAt = [&](const Vec3& p) {
+    const Vec3 pc = T_cw * p;
+    if (!camera.inFrustum(pc)) return false;
+    const auto px = camera.project(pc);
+    if (!px) return false;
+    const auto u = static_cast<int>(std::lround(px->x()));
+    const auto v = static_cast<int>(std::lround(px->y()));
+    if (u < 0 || v < 0 || u >= w || v >= h) return false;
+    const float d = image.at(u, v);
+    if (std::isnan(d) || !(d > 0.0f)) return false;
+    if (std::isinf(d)) return pc.norm() + params_.ghost_clear_margin_m <= camera.range_m();
+    return static_cast<double>(d) > pc.x() + params_.ghost_clear_margin_m;
+  };
+  std::erase_if(ghost_lanes_, [&](Ghost& g) {
+    if (now >= g.expiry_s - 1e-9) return true;
+    TrackedObstacle& b = g.base;
+    const GhostLane& lane = *b.ghost;
+    // Grow every piece to now; pieces that meet merge (the lower id stays).
+    const double grow = lane.spread_mps * std::max(0.0, now - b.stamp_s);
+    b.stamp_s = now;
+    std::vector<Ghost::Piece> grown;
+    for (Ghost::Piece q : g.pieces) {
+      q.lo_m = std::max(lane.min_m, q.lo_m - grow);
+      q.hi_m = std::min(lane.max_m, q.hi_m + grow);
+      if (!grown.empty() && q.lo_m <= grown.back().hi_m) {
+        grown.back().hi_m = std::max(grown.back().hi_m, q.hi_m);
+        grown.back().id = std::min(grown.back().id, q.id);
+      } else {
+        grown.push_back(q);
+      }
+    }
+    // Found again: a confirmed track observed now stands on the lane where the person may be.
+    for (const Track& t : tracks_) {
+      if (!t.obs.confirmed || !t.observed_now) continue;
+      const double s = (t.obs.position_m - b.position_m).dot(lane.direction);
+      for (const Ghost::Piece& q : grown) {
+        const Vec3 nearest = b.position_m + std::clamp(s, q.lo_m, q.hi_m) * lane.direction;
+        if (xyDistance(t.obs.position_m, nearest) <= params_.gate_m) return true;
+      }
+    }
+    // Samples along each piece; those seen clear (centre and half a body to either side) are cut
+    // out, and each run of the others stays (the first keeps the piece's id).
+    const Vec3 side(-lane.direction.y(), lane.direction.x(), 0.0);
+    const double body =
+        std::max(0.0, std::max(b.half_extent_m.x(), b.half_extent_m.y()) - params_.ghost_lateral_m);
+    g.pieces.clear();
+    for (const Ghost::Piece& q : grown) {
+      const double length = q.hi_m - q.lo_m;
+      const int n = 2 + static_cast<int>(std::ceil(length / kGhostSample_m));
+      const double ds = length / (n - 1);
+      int run_start = -1;
+      bool first = true;
+      for (int k = 0; k <= n; ++k) {
+        bool open = false;  // a possible place (not seen clear)
+        if (k < n) {
+          const Vec3 p = b.position_m + (q.lo_m + k * ds) * lane.direction;
+          open = !(clearAt(p) && clearAt(p + body * side) && clearAt(p - body * side));
+        }
+        if (open && run_start < 0) run_start = k;
+        if (open || run_start < 0) continue;
+        Ghost::Piece piece;
+        piece.id = first ? q.id : next_id_++;
+        piece.lo_m = std::max(q.lo_m, q.lo_m + (run_start - 0.5) * ds);
+        piece.hi_m = std::min(q.hi_m, q.lo_m + (k - 0.5) * ds);
+        first = false;
+        g.pieces.push_back(piece);
+        run_start = -1;
+      }
+    }
+    return g.pieces.empty();
+  });
+  // Published in id order (split pieces took new ids).
+  std::vector<std::tuple<int, std::size_t, std::size_t>> order;  // id, ghost, piece
+  for (std::size_t i = 0; i < ghost_lanes_.size(); ++i) {
+    for (std::size_t k = 0; k < ghost_lanes_[i].pieces.size(); ++k) {
+      order.emplace_back(ghost_lanes_[i].pieces[k].id, i, k);
+    }
+  }
+  std::sort(order.begin(), order.end());
+  for (const auto& [id, i, k] : order) {
+    TrackedObstacle o = ghost_lanes_[i].base;
+    o.id = id;
+    o.ghost->lo_m = ghost_lanes_[i].pieces[k].lo_m;
+    o.ghost->hi_m = ghost_lanes_[i].pieces[k].hi_m;
+    ghosts_.push_back(std::move(o));
   }
 }
 
@@ -649,6 +813,10 @@ TrackerFrameStats DynamicObstacleTracker::update(const DepthImage& image, const 
       measure(m, frame);
     }
     correct(tracks_[i], m, now);
+    // The recent way it walked, for the lane of its ghost.
+    std::deque<std::pair<double, Vec3>>& recent = tracks_[i].recent;
+    recent.emplace_back(now, tracks_[i].obs.position_m);
+    while (recent.size() > 1 && now - recent.front().first > kGhostWindow_s) recent.pop_front();
   }
 
   // 4. Tracks not observed: count frames in which the camera saw through their predicted centre,
@@ -680,12 +848,16 @@ TrackerFrameStats DynamicObstacleTracker::update(const DepthImage& image, const 
     }
     if (any && through) ++t.seen_through;
   }
-  std::erase_if(tracks_, [&](const Track& t) {
+  const auto lost = [&](const Track& t) {
     if (t.observed_now) return false;
     const double unseen = now - t.obs.stamp_s;
     const double limit = t.obs.confirmed ? params_.coast_timeout_s : params_.tentative_timeout_s;
     return unseen > limit || t.seen_through >= params_.seen_through_frames;
-  });
+  };
+  for (const Track& t : tracks_) {
+    if (params_.ghost_timeout_s > 0.0 && t.obs.confirmed && lost(t)) spawnGhost(t, now, map);
+  }
+  std::erase_if(tracks_, lost);
 
   // 5. New tentative tracks for clusters no track explains.
   for (std::size_t j = 0; j < measurements_.size(); ++j) {
@@ -812,10 +984,15 @@ TrackerFrameStats DynamicObstacleTracker::update(const DepthImage& image, const 
       t.ever_confirmed = true;
       ++confirmed_track_count_;
     }
+    if (t.obs.confirmed) {
+      t.peak_speed_mps = std::max(t.peak_speed_mps, t.obs.velocity_mps.head<2>().norm());
+    }
   }
+  updateGhosts(image, camera, T_cw, now);
   publish();
   stats.tracks = static_cast<int>(all_.size());
-  stats.confirmed = static_cast<int>(confirmed_.size());
+  stats.confirmed = static_cast<int>(confirmed_.size() - ghosts_.size());
+  stats.ghosts = static_cast<int>(ghosts_.size());
   return stats;
 }
 

@@ -339,6 +339,7 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
       double best = std::numeric_limits<double>::infinity();
       bool tracked_now = false;
       for (const TrackedObstacle& o : tracker.obstacles()) {
+        if (o.ghost) continue;
         const double d = distanceToBox(o.position_m, box);
         if (d <= kTrackMatchDistance_m && d < best) {
           best = d;
@@ -362,6 +363,7 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
     }
     // Tracks confirmed for the first time: false detections if no walker is near (truth).
     for (const TrackedObstacle& o : tracker.obstacles()) {
+      if (o.ghost) continue;
       const auto it = std::lower_bound(confirmed_ids.begin(), confirmed_ids.end(), o.id);
       if (it != confirmed_ids.end() && *it == o.id) continue;
       confirmed_ids.insert(it, o.id);

@@ -24,6 +24,10 @@ class ScriptedObstacles final : public ObstaclePredictor {
 
   [[nodiscard]] const std::vector<TrackedObstacle>& obstacles() const override { return list; }
   [[nodiscard]] Aabb predictBox(const TrackedObstacle& o, double time_s) const override {
+    if (o.ghost) {
+      const auto [a, b] = ghostSpanAt(o, time_s);
+      return {a.cwiseMin(b) - o.half_extent_m, a.cwiseMax(b) + o.half_extent_m};
+    }
     const double dt = std::max(0.0, time_s - o.stamp_s);
     const Vec3 c = o.position_m + o.velocity_mps * dt;
     const double g = std::min(growth_mps * dt, max_growth_m);

@@ -64,7 +64,8 @@ WalkerSpec walker(const std::vector<Vec3>& waypoints, double delay_s = 0.0) {
 struct FrameRecord {
   double t = 0.0;
   TrackerFrameStats stats;
-  std::vector<TrackedObstacle> confirmed;
+  std::vector<TrackedObstacle> confirmed;  // confirmed tracks (obstacles() without the ghosts)
+  std::vector<TrackedObstacle> ghosts;
   std::vector<TrackedObstacle> all;
   // Per walker: truth box and velocity, whether the whole box is in view, its pixels.
   std::vector<Aabb> walker_box;
@@ -105,7 +106,10 @@ std::vector<FrameRecord> run(const Scenario& s, double duration_s,
     FrameRecord r;
     r.t = frame->stamp_s;
     r.stats = tracker.update(*frame, camera, map, mask);
-    r.confirmed = tracker.obstacles();
+    for (const TrackedObstacle& o : tracker.obstacles()) {
+      if (!o.ghost) r.confirmed.push_back(o);
+    }
+    r.ghosts = tracker.ghosts();
     r.all = tracker.allTracks();
     const std::size_t nw = sim.walkers().size();
     r.walker_pixels.assign(nw, 0);
@@ -522,7 +526,8 @@ TEST(ObstacleTracker, TwoWalkersCrossingEachOtherKeepTheirTracksAndCoastOut) {
 struct ScriptedFrame {
   double t;
   std::vector<TrackedObstacle> all;
-  std::vector<TrackedObstacle> confirmed;
+  std::vector<TrackedObstacle> confirmed;  // without the ghosts
+  std::vector<TrackedObstacle> ghosts;
 };
 
 std::vector<ScriptedFrame> runScripted(const Scenario& s, double duration_s,
@@ -542,7 +547,11 @@ std::vector<ScriptedFrame> runScripted(const Scenario& s, double duration_s,
     scene.renderDepth(camera, s.start, &frame);
     frame.stamp_s = t;
     (void)tracker.update(frame, camera, map, mask);
-    out.push_back({t, tracker.allTracks(), tracker.obstacles()});
+    ScriptedFrame f{t, tracker.allTracks(), {}, tracker.ghosts()};
+    for (const TrackedObstacle& o : tracker.obstacles()) {
+      if (!o.ghost) f.confirmed.push_back(o);
+    }
+    out.push_back(std::move(f));
     for (std::size_t i = 0; i < mask.size(); ++i) {
       if (mask[i]) frame.depth_m[i] = std::numeric_limits<float>::quiet_NaN();
     }
@@ -575,6 +584,90 @@ TEST(ObstacleTracker, ATrackWhoseObstacleVanishesInViewIsDroppedAtOnce) {
   // Seen through on 3 consecutive frames (default seen_through_frames), long before the 2 s
   // coast timeout.
   EXPECT_NEAR(dropped_at, 5.2, 1e-6);
+}
+
+TEST(ObstacleTracker, AGhostIsCutWhereTheCameraSeesItsLaneClear) {
+  // Walks +y along x = 3.5 at 0.8 m/s from y = 2 at t = 2 s and leaves the view at y ~ 7.2
+  // (t ~ 8.5 s), stopping at y = 10; its track coasts out and leaves a ghost, which grows both
+  // ways along the lane. The camera sees the lane clear back towards y = 1, so the ghost keeps
+  // only what lies out of view or range (or too near their edges for half a body either side).
+  Scenario s = room(-1.0, 8.0, -3.0, 11.0);
+  s.start = poseAt(1.0, 4.0, 1.0);
+  const CameraModel camera(s.sensor);
+  const Vec3 eye = camera.cameraToWorld(s.start).translation();
+  const auto frames = runScripted(s, 16.0, [](double t) -> std::vector<Aabb> {
+    if (t < 2.0) return {};
+    return {personAt(3.5, std::min(10.0, 2.0 + 0.8 * (t - 2.0)))};
+  });
+  int with_ghost = 0, probed = 0;
+  for (const ScriptedFrame& f : frames) {
+    if (f.t < 12.0) continue;
+    EXPECT_TRUE(f.confirmed.empty()) << "t = " << f.t;
+    for (const TrackedObstacle& o : f.ghosts) {
+      ++with_ghost;
+      const auto [a, b] = ghostSpanAt(o, f.t);
+      EXPECT_NEAR(a.x(), 3.5, 0.2);  // on the person's lane
+      EXPECT_NEAR(b.x(), 3.5, 0.2);
+      const Vec3 side(-o.ghost->direction.y(), o.ghost->direction.x(), 0.0);
+      for (double q = 0.0; q <= 1.0 + 1e-9; q += 0.02) {
+        const Vec3 p = a + q * (b - a);
+        bool well_in_view = true;
+        for (const Vec3& d :
+             {Vec3::Zero().eval(), (0.5 * o.ghost->direction).eval(),
+              (-0.5 * o.ghost->direction).eval(), (0.5 * side).eval(), (-0.5 * side).eval()}) {
+          // In the frustum, and near enough for the range (no return) to show it clear.
+          well_in_view = well_in_view && camera.inFrustum(s.start, p + d) &&
+                         (p + d - eye).norm() <= camera.range_m() - 0.5;
+        }
+        ++probed;
+        EXPECT_FALSE(well_in_view)
+            << "t = " << f.t << ": ghost " << o.id << " at y = " << p.y() << " is in plain view";
+      }
+    }
+  }
+  EXPECT_GT(with_ghost, 0) << "the dropped track left no ghost";
+  EXPECT_GT(probed, 0);
+}
+
+TEST(ObstacleTracker, AWalkerWhoLeftTheViewStaysCoveredByItsGhostUntilSeenAgain) {
+  // Walks to and fro along x = 3 between y = -2 and 9 at 0.8 m/s; the camera at (1, 4) sees
+  // y ~ 1.5-6.5 of the lane. The walker leaves the view at t ~ 10.6 s, turns at y = 9 and comes
+  // back into view at t ~ 18 s: straight-line coasting (2 s) loses it, its ghost must not.
+  Scenario s = room(-1.0, 8.0, -3.0, 11.0);
+  s.start = poseAt(1.0, 4.0, 1.0);
+  WalkerSpec w = walker({Vec3(3.0, -2.0, 0.0), Vec3(3.0, 9.0, 0.0)});
+  w.mode = WalkerPathMode::kBackAndForth;
+  s.world.walkers.push_back(w);
+  const ObstacleTrackerParams params;
+  const DynamicObstacleTracker predictor(params);
+  const auto frames = run(s, 24.0, params);
+  bool confirmed_once = false;
+  int unseen_covered = 0, ghost_frames = 0;
+  for (const FrameRecord& r : frames) {
+    for (const TrackedObstacle& o : r.ghosts) {
+      ++ghost_frames;
+      // Ghosts stay on the lane's line.
+      EXPECT_LE(std::abs(ghostSpanAt(o, r.t).first.x() - 3.0), 0.3) << "t = " << r.t;
+      EXPECT_LE(std::abs(ghostSpanAt(o, r.t).second.x() - 3.0), 0.3) << "t = " << r.t;
+    }
+    confirmed_once = confirmed_once || !r.confirmed.empty();
+    if (!confirmed_once || r.walker_in_view[0]) continue;
+    // Out of view after it was tracked: a coasting track or a ghost may overlap its box.
+    bool covered = false;
+    for (const auto* list : {&r.confirmed, &r.ghosts}) {
+      for (const TrackedObstacle& o : *list) {
+        covered = covered || mayOverlap(predictor, o, r.walker_box[0], r.t);
+      }
+    }
+    EXPECT_TRUE(covered) << "t = " << r.t << ": walker at y = " << r.walker_box[0].center().y()
+                         << " not covered";
+    unseen_covered += covered ? 1 : 0;
+  }
+  EXPECT_GE(unseen_covered, 50);  // about 7 s out of view
+  EXPECT_GE(ghost_frames, 30);
+  // Seen again for a while: tracked, and the ghost is gone.
+  EXPECT_EQ(frames.back().confirmed.size(), 1u);
+  EXPECT_TRUE(frames.back().ghosts.empty());
 }
 
 TEST(ObstacleTracker, AnObjectThatAppearsAndNeverMovesEntersTheMap) {
@@ -805,6 +898,45 @@ TEST(Threat, OverHeadsTheVerticalMarginApplies) {
   EXPECT_TRUE(findThreat(pred, hover_high, 0.0, kRobotHalf, p).threatened);
   p.vertical_margin_m = -0.1;
   EXPECT_THROW(p.validate(), ConfigError);
+}
+
+TEST(Threat, AGhostThreatensAlongItsLaneOnly) {
+  // A ghost on the diagonal lane through the origin, growing at 1 m/s from a point at t = 0 and
+  // ending 5 m out either way.
+  TrackedObstacle g = walkerTrack(1, Vec3(0, 0, 0.9), Vec3::Zero());
+  g.half_extent_m = Vec3(0.4, 0.4, 0.9);
+  GhostLane lane;
+  lane.direction = Vec3(1, 1, 0).normalized();
+  lane.min_m = -5.0;
+  lane.max_m = 5.0;
+  lane.spread_mps = 1.0;
+  g.ghost = lane;
+  const ScriptedObstacles obstacles({g});
+  const Vec3 half(0.2, 0.2, 0.15);
+  const auto box = [&](double x, double y) {
+    return Aabb(Vec3(x, y, 1.0) - half, Vec3(x, y, 1.0) + half);
+  };
+  // At t = 2 s the interval runs 2 m either way: (1.4, 1.4) is on it, (1.4, -1.4) is inside
+  // its bounding box but 2 m from the lane.
+  EXPECT_TRUE(mayOverlap(obstacles, g, box(1.4, 1.4), 2.0));
+  EXPECT_TRUE(obstacles.predictBox(g, 2.0).intersects(box(1.4, -1.4)));
+  EXPECT_FALSE(mayOverlap(obstacles, g, box(1.4, -1.4), 2.0));
+  EXPECT_FALSE(mayOverlap(obstacles, g, box(1.4, 1.4), 0.0));  // not grown yet
+  // The lane ends at 5 m: the end (3.54, 3.54) plus the box reaches (4, 4) but not (4.5, 4.5).
+  EXPECT_TRUE(mayOverlap(obstacles, g, box(4.0, 4.0), 10.0));
+  EXPECT_FALSE(mayOverlap(obstacles, g, box(4.5, 4.5), 10.0));
+  // Above the body: clear.
+  const Aabb high(Vec3(1.2, 1.2, 2.3), Vec3(1.6, 1.6, 2.6));
+  EXPECT_FALSE(mayOverlap(obstacles, g, high, 2.0));
+  // A robot hovering at (1, 1): its box with the margins (0.5 m half sideways) grown by the
+  // ghost's (0.4 m) is [0.1, 1.9] in x and y, which the growing end enters at s = 0.1414 m,
+  // t = 0.1414 s: the first sample after that is at 0.2 s.
+  ThreatParams tp;
+  const Threat t = findThreat(
+      obstacles, [](double) { return Vec3(1, 1, 1.0); }, 0.0, half, tp);
+  ASSERT_TRUE(t.threatened);
+  EXPECT_NEAR(t.time_s, 0.2, 1e-9);
+  EXPECT_EQ(t.obstacle_id, 1);
 }
 
 TEST(Threat, SegmentSamplingAgreesWithDenseSampling) {

@@ -4,13 +4,27 @@
 /// against that prediction.
 
 #include <functional>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dep/core/aabb.h"
 #include "dep/core/types.h"
 
 namespace dep {
+
+/// Where a person lost from view may be: somewhere on a straight lane through TrackedObstacle::
+/// position_m, in an interval along it that grows at both ends at spread_mps and is cut back
+/// wherever the camera has since seen the lane clear (docs/dynamic-obstacles.md, "Ghosts").
+struct GhostLane {
+  Vec3 direction = Vec3::UnitX();  ///< unit, horizontal
+  double lo_m = 0.0;               ///< the possible interval at stamp_s, along direction from
+  double hi_m = 0.0;               ///< position_m [m] (lo_m <= hi_m)
+  double min_m = 0.0;              ///< the lane's ends (walls, the map's bounds, how far people
+  double max_m = 0.0;              ///< were seen to walk, extended) [m]
+  double spread_mps = 0.0;         ///< growth of the interval at each end [m/s]
+};
 
 /// One tracked moving obstacle (e.g. a walking person), as estimated from the sensor.
 struct TrackedObstacle {
@@ -22,7 +36,14 @@ struct TrackedObstacle {
   double first_seen_s = 0.0;          ///< time of the first observation [s]
   int observations = 0;               ///< frames in which it was observed
   bool confirmed = false;             ///< seen often enough to be trusted as moving
+  /// Set for a ghost: a confirmed track lost from view, which may be anywhere on its lane's
+  /// interval (its box, half_extent_m, centred on each point of it); velocity_mps is zero.
+  std::optional<GhostLane> ghost;
 };
+
+/// The ghost's interval at `time_s` (>= o.stamp_s), as its two ends in the world frame: lo_m and
+/// hi_m moved out by spread_mps * dt within [min_m, max_m]. For a non-ghost, position_m twice.
+[[nodiscard]] std::pair<Vec3, Vec3> ghostSpanAt(const TrackedObstacle& o, double time_s);
 
 /// What planners and the session may ask about moving obstacles. Implemented by
 /// DynamicObstacleTracker; tests may provide scripted implementations.
@@ -32,9 +53,21 @@ class ObstaclePredictor {
   /// The current tracks that must be avoided (confirmed ones), in id order.
   [[nodiscard]] virtual const std::vector<TrackedObstacle>& obstacles() const = 0;
   /// The region obstacle `o` may occupy at time `time_s` (>= o.stamp_s; earlier times give the
-  /// box at stamp_s): its box moved by the velocity and grown by the prediction uncertainty.
+  /// box at stamp_s): its box moved by the velocity and grown by the prediction uncertainty. For
+  /// a ghost, a box around its whole interval at that time.
   [[nodiscard]] virtual Aabb predictBox(const TrackedObstacle& o, double time_s) const = 0;
 };
+
+/// How far a ghost's box swept along its interval at `time_s` is from `box`: x = the distance in
+/// the horizontal plane, y = the vertical gap (0 where they overlap that way) [m].
+[[nodiscard]] Eigen::Vector2d ghostSeparation(const TrackedObstacle& ghost, const Aabb& box,
+                                              double time_s);
+
+/// True if obstacle `o` may overlap box `robot` at `time_s`: predictBox(o, time_s) intersects it,
+/// or for a ghost, its box swept along the interval at that time (exact for any lane direction;
+/// predictBox is the bounding box of that sweep).
+[[nodiscard]] bool mayOverlap(const ObstaclePredictor& predictor, const TrackedObstacle& o,
+                              const Aabb& robot, double time_s);
 
 /// Parameters of the trajectory threat check.
 struct ThreatParams {
@@ -61,9 +94,9 @@ struct Threat {
 };
 
 /// Checks the robot's future positions `robot_at(t)` for t in [now_s, now_s + horizon_s] (every
-/// step_s, both ends included) against every obstacle's predictBox(o, t): a conflict is a robot
-/// box (half extents `robot_half_extent_m` + marginVector()) that overlaps a predicted box. Returns
-/// the earliest conflict. O(samples x obstacles).
+/// step_s, both ends included) against every obstacle's predicted region (mayOverlap): a
+/// conflict is a robot box (half extents `robot_half_extent_m` + marginVector()) that overlaps it.
+/// Returns the earliest conflict. O(samples x obstacles).
 [[nodiscard]] Threat findThreat(const ObstaclePredictor& predictor,
                                 const std::function<Vec3(double time_s)>& robot_at, double now_s,
                                 const Vec3& robot_half_extent_m, const ThreatParams& params);

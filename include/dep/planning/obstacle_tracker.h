@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <deque>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dep/core/aabb.h"
@@ -145,6 +146,29 @@ struct ObstacleTrackerParams {
   /// ... up to this much [m], default 1.
   double max_uncertainty_growth_m = 1.0;
 
+  // --- Ghosts (where a person lost from view may be) ---
+  /// A confirmed track dropped unobserved leaves a ghost for this long [s], default 10; 0 = no
+  /// ghosts. People walk straight lanes and come back, faster than the drone flies, so a
+  /// person who left the view (behind the drone, around a corner) is still on the lane. (30 s
+  /// held a robot for an hour where a false track came back every 15-30 s.)
+  double ghost_timeout_s = 10.0;
+  /// The ghost's interval grows at each end at this times the track's peak speed, at least
+  /// ghost_min_spread_mps (default 1.5, 0.5 m/s; never above max_speed_mps): a young track's
+  /// speed estimate often runs low, and a person may turn back at any time.
+  double ghost_speed_factor = 1.5;
+  double ghost_min_spread_mps = 0.5;
+  /// The lane reaches this far beyond where the track was seen to walk, both ways, unless a
+  /// wall (an occupied voxel at the track's centre height) or the map's bounds end it first [m],
+  /// default 3.
+  double ghost_extend_m = 3.0;
+  /// Added to the box's half extents sideways: the lane's direction is an estimate [m],
+  /// default 0.15.
+  double ghost_lateral_m = 0.15;
+  /// A point of the lane (at the track's centre height, and half a body to either side) is seen
+  /// clear when the frame's return there is this much deeper, or there is none within range [m],
+  /// default 0.3.
+  double ghost_clear_margin_m = 0.3;
+
   /// Throws ConfigError naming the field (prefixed by `prefix`).
   void validate(const std::string& prefix = "tracker") const;
 };
@@ -188,6 +212,12 @@ void forEachTrackerField(P& p, F&& f) {
   f("merge_distance_m", p.merge_distance_m);
   f("uncertainty_growth_mps", p.uncertainty_growth_mps);
   f("max_uncertainty_growth_m", p.max_uncertainty_growth_m);
+  f("ghost_timeout_s", p.ghost_timeout_s);
+  f("ghost_speed_factor", p.ghost_speed_factor);
+  f("ghost_min_spread_mps", p.ghost_min_spread_mps);
+  f("ghost_extend_m", p.ghost_extend_m);
+  f("ghost_lateral_m", p.ghost_lateral_m);
+  f("ghost_clear_margin_m", p.ghost_clear_margin_m);
 }
 
 /// Per-frame figures of the tracker, for metrics and tests.
@@ -197,6 +227,7 @@ struct TrackerFrameStats {
   int tracks = 0;          ///< live tracks after the update (confirmed or not)
   int confirmed = 0;       ///< confirmed tracks after the update
   int masked_pixels = 0;   ///< pixels set in the mask this frame
+  int ghosts = 0;          ///< ghosts after the update (in obstacles(), not in tracks)
 };
 
 /// Finds depth returns that lie where the map knows space to be free, or where a frame ~0.4 s ago
@@ -220,12 +251,16 @@ class DynamicObstacleTracker final : public ObstaclePredictor {
   /// live tracks + pixels in the observed tracks' image boxes).
   TrackerFrameStats update(const DepthImage& image, const CameraModel& camera,
                            const OccupancyMap& map, std::vector<std::uint8_t>& dynamic_mask);
-  /// The confirmed tracks, in id order (coasting ones included until they are dropped).
+  /// The confirmed tracks (coasting ones included until they are dropped) and the ghosts of
+  /// those dropped unobserved, in id order.
   [[nodiscard]] const std::vector<TrackedObstacle>& obstacles() const override;
   /// Box of `o` at `time_s`: centre moved by velocity * dt, xy half extents grown by
   /// uncertainty_growth_mps * dt capped at max_uncertainty_growth_m, dt = max(0, time_s -
-  /// o.stamp_s); z unchanged (people stay on the floor).
+  /// o.stamp_s); z unchanged (people stay on the floor). For a ghost, the bounding box of its
+  /// box swept along ghostSpanAt(o, time_s).
   [[nodiscard]] Aabb predictBox(const TrackedObstacle& o, double time_s) const override;
+  /// The ghosts, in id order (also in obstacles()).
+  [[nodiscard]] const std::vector<TrackedObstacle>& ghosts() const { return ghosts_; }
   /// Every live track, confirmed or not, in id order (obstacles() holds the confirmed ones).
   [[nodiscard]] const std::vector<TrackedObstacle>& allTracks() const;
   /// The validated parameters.
@@ -234,7 +269,8 @@ class DynamicObstacleTracker final : public ObstaclePredictor {
   /// and confirmed again counts once. In a scene without moving obstacles every one is a false
   /// detection.
   [[nodiscard]] int confirmedTrackCount() const { return confirmed_track_count_; }
-  /// Forgets every track and the frame history (ids and confirmedTrackCount() keep increasing).
+  /// Forgets every track, ghost and the frame history (ids and confirmedTrackCount() keep
+  /// increasing).
   void clear();
 
  private:
@@ -268,6 +304,8 @@ class DynamicObstacleTracker final : public ObstaclePredictor {
     double integrated_s = 0.0;   // last frame whose returns were left in for integration
     double slow_since_s = -1.0;  // confirmed and slower than stationary_speed_mps since then
     bool ever_confirmed = false;
+    double peak_speed_mps = 0.0;                 // highest speed estimate while confirmed
+    std::deque<std::pair<double, Vec3>> recent;  // (time, estimate) of recent observations
     Aabb mask_box;
   };
   /// A frame kept for the motion evidence.
@@ -300,11 +338,29 @@ class DynamicObstacleTracker final : public ObstaclePredictor {
   [[nodiscard]] bool seenThroughBefore(const PastFrame& f, const CameraModel& camera,
                                        const Vec3& p_world) const;
   void publish();
+  // A ghost for confirmed track `t`, dropped unobserved at `now` (none if no lane direction).
+  void spawnGhost(const Track& t, double now, const OccupancyMap& map);
+  // Grows the ghosts to `now`, cuts out what this frame sees clear, drops the expired ones and
+  // those a confirmed track observed now stands on.
+  void updateGhosts(const DepthImage& image, const CameraModel& camera, const Isometry3& T_cw,
+                    double now);
 
   ObstacleTrackerParams params_;
   std::vector<Track> tracks_;  // in id order
   std::vector<TrackedObstacle> all_;
-  std::vector<TrackedObstacle> confirmed_;
+  /// One lost track's ghost: where on its lane the person may be, as disjoint intervals.
+  struct Ghost {
+    struct Piece {
+      int id = 0;  // the published obstacle's id
+      double lo_m = 0.0, hi_m = 0.0;
+    };
+    TrackedObstacle base;       // lane, anchor, box and stamp (its own interval is unused)
+    std::vector<Piece> pieces;  // sorted, disjoint
+    double expiry_s = 0.0;
+  };
+  std::vector<TrackedObstacle> confirmed_;  // confirmed tracks and ghost pieces, in id order
+  std::vector<Ghost> ghost_lanes_;
+  std::vector<TrackedObstacle> ghosts_;  // the pieces as obstacles, in id order
   int next_id_ = 1;
   int confirmed_track_count_ = 0;
   // Per-frame scratch, kept to reuse storage.

@@ -545,6 +545,7 @@ void DepPlanner::recordPeople() {
     }
   };
   for (const TrackedObstacle& o : tracks) {
+    if (o.ghost) continue;  // not an observation: where a person may be, not where one was
     mark(o.position_m);
     // People walk straight for a while: the route runs on both ways along the velocity, up to
     // trace_extend_m or the first occupied voxel at the body's centre height.
@@ -1275,6 +1276,14 @@ DepPlanner::EscapeScore DepPlanner::escapeScore(const std::vector<Pose>& waypoin
     double depth = 0.0;
     for (const TrackedObstacle& o : context_.obstacles->obstacles()) {
       gap_now = std::min(gap_now, robot.distance(context_.obstacles->predictBox(o, now + t)));
+      if (o.ghost) {
+        // Anywhere on its interval: the nearest point of it counts.
+        const Eigen::Vector2d sep = ghostSeparation(o, body, now + t);
+        if (sep.x() < safe) {
+          depth = std::max(depth, std::min(safe - sep.x(), (safe_above - sep.y()) * v_scale));
+        }
+        continue;
+      }
       const double tau = std::max(0.0, now + t - o.stamp_s);
       const double speed = o.velocity_mps.head<2>().norm();
       Vec3 heading = Vec3::Zero();
