@@ -487,6 +487,7 @@ void DynamicObstacleTracker::spawnGhost(const Track& t, double now, const Occupa
   g.pieces.push_back({next_id_++, 0.0, 0.0});
   g.expiry_s = now + params_.ghost_timeout_s;
   ghost_lanes_.push_back(std::move(g));
+  ++ghost_count_;
 }
 
 void DynamicObstacleTracker::updateGhosts(const DepthImage& image, const CameraModel& camera,

@@ -384,6 +384,7 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
       options.log.debug(buf);
     }
     ex.confirmed_tracks = tracker.confirmedTrackCount();
+    ex.ghosts = tracker.ghostCount();
   };
 
   struct Pending {

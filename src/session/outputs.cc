@@ -105,6 +105,7 @@ void addExploreMetrics(const ExploreRecord& e, Json& j) {
   j["dynamic_collision_causes"] = causes;
   j["tracker"] = {{"confirmed_tracks", e.confirmed_tracks},
                   {"false_confirmed_tracks", e.false_confirmed_tracks},
+                  {"ghosts", e.ghosts},
                   {"walker_sightings", e.detection_delay_s.size() + e.missed_sightings},
                   {"missed_sightings", e.missed_sightings},
                   {"detection_delay_s", summaryJson(e.detection_delay_s, 1.0, false, true, true)}};

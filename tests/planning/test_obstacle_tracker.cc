@@ -66,6 +66,7 @@ struct FrameRecord {
   TrackerFrameStats stats;
   std::vector<TrackedObstacle> confirmed;  // confirmed tracks (obstacles() without the ghosts)
   std::vector<TrackedObstacle> ghosts;
+  int ghosts_left = 0;  // DynamicObstacleTracker::ghostCount()
   std::vector<TrackedObstacle> all;
   // Per walker: truth box and velocity, whether the whole box is in view, its pixels.
   std::vector<Aabb> walker_box;
@@ -110,6 +111,7 @@ std::vector<FrameRecord> run(const Scenario& s, double duration_s,
       if (!o.ghost) r.confirmed.push_back(o);
     }
     r.ghosts = tracker.ghosts();
+    r.ghosts_left = tracker.ghostCount();
     r.all = tracker.allTracks();
     const std::size_t nw = sim.walkers().size();
     r.walker_pixels.assign(nw, 0);
@@ -665,6 +667,7 @@ TEST(ObstacleTracker, AWalkerWhoLeftTheViewStaysCoveredByItsGhostUntilSeenAgain)
   }
   EXPECT_GE(unseen_covered, 50);  // about 7 s out of view
   EXPECT_GE(ghost_frames, 30);
+  EXPECT_GE(frames.back().ghosts_left, 1);
   // Seen again for a while: tracked, and the ghost is gone.
   EXPECT_EQ(frames.back().confirmed.size(), 1u);
   EXPECT_TRUE(frames.back().ghosts.empty());

@@ -361,6 +361,7 @@ walkers:
   EXPECT_TRUE(j["dynamic_collision_causes"][0]["tracked_before"].is_boolean());
   EXPECT_TRUE(j["dynamic_collision_causes"][0].contains("last_tracked_s"));
   EXPECT_TRUE(j["dynamic_collision_causes"][0].contains("last_in_view_s"));
+  EXPECT_GE(j["tracker"]["ghosts"].get<int>(), 0);
 }
 
 TEST(ExploreSession, BadParametersNameTheKeyAndSource) {

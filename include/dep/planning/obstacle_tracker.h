@@ -269,6 +269,8 @@ class DynamicObstacleTracker final : public ObstaclePredictor {
   /// and confirmed again counts once. In a scene without moving obstacles every one is a false
   /// detection.
   [[nodiscard]] int confirmedTrackCount() const { return confirmed_track_count_; }
+  /// Number of ghosts left by dropped tracks since construction.
+  [[nodiscard]] int ghostCount() const { return ghost_count_; }
   /// Forgets every track, ghost and the frame history (ids and confirmedTrackCount() keep
   /// increasing).
   void clear();
@@ -363,6 +365,7 @@ class DynamicObstacleTracker final : public ObstaclePredictor {
   std::vector<TrackedObstacle> ghosts_;  // the pieces as obstacles, in id order
   int next_id_ = 1;
   int confirmed_track_count_ = 0;
+  int ghost_count_ = 0;
   // Per-frame scratch, kept to reuse storage.
   std::vector<DynPoint> points_;
   std::vector<Measurement> measurements_;

@@ -89,6 +89,9 @@ struct ExploreRecord {
   /// ... of which no walker's box was within 1 m when they were confirmed (simulator truth):
   /// false detections. In a scene without walkers this equals confirmed_tracks.
   int false_confirmed_tracks = 0;
+  /// Ghosts the tracker left for confirmed tracks it dropped unobserved
+  /// (docs/dynamic-obstacles.md).
+  int ghosts = 0;
   /// Per sighting of a walker (it came into view, >= a few sampled returns on its box, while no
   /// confirmed track followed it): simulated time until a confirmed track matched it [s].
   std::vector<double> detection_delay_s;
