@@ -54,16 +54,15 @@ double pointRectDistance(const Vec3& p, const Vec3& lo, const Vec3& hi) {
   return std::hypot(dx, dy);
 }
 
-// Distance in the plane from point p to the segment a-b.
-double pointSegmentDistance(const Vec3& p, const Vec3& a, const Vec3& b) {
+}  // namespace
+
+double xySegmentDistance(const Vec3& p, const Vec3& a, const Vec3& b) {
   const Eigen::Vector2d ab = (b - a).head<2>();
   const Eigen::Vector2d ap = (p - a).head<2>();
   const double len2 = ab.squaredNorm();
   const double s = len2 > 0.0 ? std::clamp(ap.dot(ab) / len2, 0.0, 1.0) : 0.0;
   return (ap - s * ab).norm();
 }
-
-}  // namespace
 
 std::pair<Vec3, Vec3> ghostSpanAt(const TrackedObstacle& o, double time_s) {
   if (!o.ghost) return {o.position_m, o.position_m};
@@ -84,7 +83,7 @@ Eigen::Vector2d ghostSeparation(const TrackedObstacle& ghost, const Aabb& box, d
   double d = std::min(pointRectDistance(a, lo, hi), pointRectDistance(b, lo, hi));
   for (const Vec3& c : {Vec3(lo.x(), lo.y(), 0.0), Vec3(lo.x(), hi.y(), 0.0),
                         Vec3(hi.x(), lo.y(), 0.0), Vec3(hi.x(), hi.y(), 0.0)}) {
-    d = std::min(d, pointSegmentDistance(c, a, b));
+    d = std::min(d, xySegmentDistance(c, a, b));
   }
   return {d, dz};
 }

@@ -156,13 +156,13 @@ constexpr double kGhostMinWalk_m = 0.6;
 // Spacing of the points at which a ghost's interval is tested for being seen clear [m].
 constexpr double kGhostSample_m = 0.2;
 
-// Distance in the xy plane from p to the segment [a, b].
-double xySegmentDistance(const Vec3& p, const Vec3& a, const Vec3& b) {
-  const Eigen::Vector2d ab = (b - a).head<2>();
-  const Eigen::Vector2d ap = (p - a).head<2>();
-  const double len2 = ab.squaredNorm();
-  const double s = len2 > 0.0 ? std::clamp(ap.dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (ap - s * ab).norm();
+// True if a pixel's return `d` shows that the camera saw past camera-frame point pc by `margin`
+// [m]: a return that much deeper, or none within range and pc that far inside it. NaN and
+// non-positive returns carry no information.
+bool seesBeyond(float d, const Vec3& pc, double margin, double range_m) {
+  if (std::isnan(d) || !(d > 0.0f)) return false;
+  if (std::isinf(d)) return pc.norm() + margin <= range_m;
+  return static_cast<double>(d) > pc.x() + margin;
 }
 
 }  // namespace
@@ -505,10 +505,7 @@ void DynamicObstacleTracker::updateGhosts(const DepthImage& image, const CameraM
     const auto u = static_cast<int>(std::lround(px->x()));
     const auto v = static_cast<int>(std::lround(px->y()));
     if (u < 0 || v < 0 || u >= w || v >= h) return false;
-    const float d = image.at(u, v);
-    if (std::isnan(d) || !(d > 0.0f)) return false;
-    if (std::isinf(d)) return pc.norm() + params_.ghost_clear_margin_m <= camera.range_m();
-    return static_cast<double>(d) > pc.x() + params_.ghost_clear_margin_m;
+    return seesBeyond(image.at(u, v), pc, params_.ghost_clear_margin_m, camera.range_m());
   };
   std::erase_if(ghost_lanes_, [&](Ghost& g) {
     if (now >= g.expiry_s - 1e-9) return true;
@@ -531,10 +528,10 @@ void DynamicObstacleTracker::updateGhosts(const DepthImage& image, const CameraM
     // Found again: a confirmed track observed now stands on the lane where the person may be.
     for (const Track& t : tracks_) {
       if (!t.obs.confirmed || !t.observed_now) continue;
-      const double s = (t.obs.position_m - b.position_m).dot(lane.direction);
       for (const Ghost::Piece& q : grown) {
-        const Vec3 nearest = b.position_m + std::clamp(s, q.lo_m, q.hi_m) * lane.direction;
-        if (xyDistance(t.obs.position_m, nearest) <= params_.gate_m) return true;
+        if (xySegmentDistance(t.obs.position_m, b.position_m + q.lo_m * lane.direction,
+                              b.position_m + q.hi_m * lane.direction) <= params_.gate_m)
+          return true;
       }
     }
     // Samples along each piece; those seen clear (centre and half a body to either side) are cut
@@ -836,15 +833,8 @@ TrackerFrameStats DynamicObstacleTracker::update(const DepthImage& image, const 
     bool any = false;
     for (int v = std::max(0, v0 - 1); through && v <= std::min(h - 1, v0 + 1); ++v) {
       for (int u = std::max(0, u0 - 1); through && u <= std::min(w - 1, u0 + 1); ++u) {
-        const float d = image.at(u, v);
         any = true;
-        if (std::isnan(d) || !(d > 0.0f)) {
-          through = false;  // no information
-        } else if (std::isinf(d)) {
-          through = pc.norm() + reach <= camera.range_m();  // free up to the range
-        } else {
-          through = static_cast<double>(d) > pc.x() + reach;
-        }
+        through = seesBeyond(image.at(u, v), pc, reach, camera.range_m());
       }
     }
     if (any && through) ++t.seen_through;

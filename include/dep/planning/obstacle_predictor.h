@@ -58,6 +58,9 @@ class ObstaclePredictor {
   [[nodiscard]] virtual Aabb predictBox(const TrackedObstacle& o, double time_s) const = 0;
 };
 
+/// Distance in the horizontal plane from point p to the segment [a, b] (z ignored) [m].
+[[nodiscard]] double xySegmentDistance(const Vec3& p, const Vec3& a, const Vec3& b);
+
 /// How far a ghost's box swept along its interval at `time_s` is from `box`: x = the distance in
 /// the horizontal plane, y = the vertical gap (0 where they overlap that way) [m].
 [[nodiscard]] Eigen::Vector2d ghostSeparation(const TrackedObstacle& ghost, const Aabb& box,
