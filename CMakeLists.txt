@@ -47,6 +47,7 @@ add_subdirectory(src/planners)
 add_subdirectory(src/sim)
 add_subdirectory(src/io)
 add_subdirectory(src/session)
+add_subdirectory(src/bench)
 add_subdirectory(apps/dep)
 
 if(DEP_BUILD_TESTS)

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_command.h"
 #include "dep/core/config_error.h"
 #include "dep/core/paths.h"
 #include "dep/core/version.h"
@@ -424,9 +425,56 @@ int main(int argc, char** argv) {
                    "default (160x120 @ 10 Hz) or paper (640x480 @ 30 Hz)")
       ->check(CLI::IsMember({"default", "paper"}));
 
+  auto* planners_cmd = app.add_subcommand("planners", "List the planners and bench variants");
+
+  depcli::BenchArgs bench_args;
+  auto* bench = app.add_subcommand(
+      "bench",
+      "Run a benchmark sweep (scenarios x planners x seeds), one `dep explore` per episode, J at a "
+      "time, resumable; then write the report (docs/benchmarking.md)");
+  bench
+      ->add_option("--preset", bench_args.preset,
+                   "smoke (2 scenarios, every planner, 2 seeds) or paper (12 scenarios, every "
+                   "planner and dep-noopt, 10 seeds); the other options override its parts")
+      ->check(CLI::IsMember({"smoke", "paper"}));
+  bench->add_option("--scenarios", bench_args.scenarios, "Comma-separated scenarios");
+  bench->add_option("--planners", bench_args.planners,
+                    "Comma-separated planners (registered names, or dep-noopt); default dep");
+  bench->add_option("--seeds", bench_args.seeds, "Seeds 1..N")->check(CLI::PositiveNumber);
+  bench->add_option("--seed-list", bench_args.seed_list, "Explicit seeds, comma-separated")
+      ->delimiter(',');
+  bench->add_option("--jobs,-j", bench_args.jobs, "Episodes run at a time")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  bench->add_option("--shard", bench_args.shard,
+                    "Run only slice i of n (i/n), e.g. for a cluster array job; merge the "
+                    "folders with `dep report`");
+  bench->add_option("--out", bench_args.out, "Output folder (finished episodes are skipped)")
+      ->capture_default_str();
+  bench->add_option("--params", bench_args.params_file, "Params file for every episode");
+  bench->add_option("--set", bench_args.overrides, "Override one parameter: key=value")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  bench
+      ->add_option("--max-time", bench_args.max_time_s,
+                   "Simulated time limit per episode [s] (default 1800, or the preset's)")
+      ->check(CLI::PositiveNumber);
+  bench->add_flag("--deterministic", bench_args.deterministic,
+                  "Every episode with `dep explore --deterministic` (presets always are)");
+  bench->add_flag("--no-report", bench_args.no_report, "Do not write the report at the end");
+
+  depcli::ReportArgs report_args;
+  auto* report = app.add_subcommand(
+      "report",
+      "Write results.jsonl, report.md and plots for one or more bench folders (shards merge)");
+  report->add_option("dirs", report_args.dirs, "Bench folders")->required();
+  report->add_option("--out", report_args.out, "Output folder (default: the first folder)");
+  report->add_flag("--no-plots", report_args.no_plots, "Skip the plots (no python3 needed)");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (scenarios->parsed()) return runScenarios(scenarios_json);
+    if (planners_cmd->parsed()) return depcli::runPlannersCommand();
     if (info->parsed()) return runWorldInfo(g, info_target, info_json);
     if (render->parsed()) {
       return runWorldRender(g, render_target, render_out, render_mode, render_z, render_res,
@@ -434,6 +482,9 @@ int main(int argc, char** argv) {
     }
     if (fly->parsed()) return runFlyCommand(g, fly_args);
     if (explore->parsed()) return runExploreCommand(g, explore_args);
+    const depcli::ChildGlobals cg{g.worlds_dir, g.strict, g.quiet};
+    if (bench->parsed()) return depcli::runBenchCommand(cg, bench_args);
+    if (report->parsed()) return depcli::runReportCommand(cg, report_args);
   } catch (const dep::ConfigError& e) {
     std::cerr << "dep: error: " << e.what() << "\n";
     return 2;

@@ -28,6 +28,7 @@ std::string ParamSet::source(const std::string& key) const {
 ParamSet ParamSet::sub(const std::string& prefix) const {
   ParamSet out;
   const std::string p = prefix + ".";
+  out.prefix_ = prefix_ + p;
   for (const auto& [k, e] : values_) {
     if (k.compare(0, p.size(), p) == 0) out.values_[k.substr(p.size())] = e;
   }
@@ -43,8 +44,8 @@ const ParamSet::Entry* ParamSet::find(const std::string& key) const {
 
 std::string ParamSet::where(const std::string& key) const {
   const auto it = values_.find(key);
-  if (it == values_.end() || it->second.source.empty()) return key;
-  return it->second.source + ": " + key;
+  if (it == values_.end() || it->second.source.empty()) return prefix_ + key;
+  return it->second.source + ": " + prefix_ + key;
 }
 
 namespace {

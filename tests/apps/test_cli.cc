@@ -41,7 +41,7 @@ std::filesystem::path scratch(const std::string& name) {
 TEST(Cli, HelpListsEverySubcommand) {
   const Result r = run("--help");
   EXPECT_EQ(r.exit_code, 0);
-  for (const char* sub : {"scenarios", "world", "fly"}) {
+  for (const char* sub : {"scenarios", "world", "fly", "explore", "bench", "report", "planners"}) {
     EXPECT_NE(r.output.find(sub), std::string::npos) << sub;
   }
   const Result w = run("world render --help");

@@ -136,7 +136,11 @@ TEST(ParamSet, SubKeepsSourcesAndStripsThePrefix) {
   EXPECT_TRUE(s.has("a"));
   EXPECT_FALSE(s.has("dep.a"));
   const std::string msg = errorOf([&] { s.requireAllUsed("dep"); });
-  EXPECT_TRUE(contains(msg, "f.yaml:1: a")) << msg;
+  // Messages name the full key, as the user wrote it.
+  EXPECT_TRUE(contains(msg, "f.yaml:1: dep.a")) << msg;
+  EXPECT_TRUE(contains(msg, "f.yaml:2: dep.b.c")) << msg;
+  const std::string nested = errorOf([&] { s.sub("b").requireAllUsed("dep.b"); });
+  EXPECT_TRUE(contains(nested, "f.yaml:2: dep.b.c")) << nested;
   EXPECT_TRUE(p.sub("none").empty());
 }
 

@@ -22,7 +22,8 @@ class ParamSet {
   [[nodiscard]] std::optional<std::string> peek(const std::string& key) const;
   /// Where `key` came from, as given to set() ("" if absent or none was given).
   [[nodiscard]] std::string source(const std::string& key) const;
-  /// The keys under `prefix` + "." with the prefix removed (e.g. sub("dep")).
+  /// The keys under `prefix` + "." with the prefix removed (e.g. sub("dep")); error messages
+  /// still name the full key ("dep.d_min_m").
   [[nodiscard]] ParamSet sub(const std::string& prefix) const;
 
   /// Replaces `*value` by the parameter if present (and marks it used). Throws ConfigError if the
@@ -46,6 +47,7 @@ class ParamSet {
   [[nodiscard]] const Entry* find(const std::string& key) const;
   [[nodiscard]] std::string where(const std::string& key) const;
   std::map<std::string, Entry> values_;
+  std::string prefix_;  // removed by sub(), put back in messages
   mutable std::set<std::string> used_;
 };
 
