@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "dep/planners/dep/dep_planner.h"
+#include "dep/planners/frontier/frontier_planner.h"
 
 namespace dep {
 
@@ -12,6 +13,12 @@ void registerBuiltinPlanners(PlannerRegistry& registry) {
                "weighted per-yaw gain, gain-rate selection, ESDF refinement, roadmap replanning",
                [](const ParamSet& params) -> std::unique_ptr<ExplorationPlanner> {
                  return std::make_unique<DepPlanner>(DepParams::fromParams(params));
+               });
+  registry.add("frontier",
+               "Frontier exploration (Yamauchi, CIRA 1997) in 3D: nearest reachable frontier "
+               "cluster by path length, look around, repeat",
+               [](const ParamSet& params) -> std::unique_ptr<ExplorationPlanner> {
+                 return std::make_unique<FrontierPlanner>(FrontierParams::fromParams(params));
                });
 }
 

@@ -12,6 +12,7 @@ dep_add_component(planning SOURCES
   graph_search.cc
   collision_checker.cc
   gain_evaluator.cc
+  free_space_search.cc
   obstacle_predictor.cc
   obstacle_tracker.cc
   trajectory_optimizer.cc)

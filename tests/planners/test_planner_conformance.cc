@@ -65,7 +65,9 @@ TEST_P(PlannerConformance, TrajectoryStartsAtRobotAndStaysInKnownFreeSpace) {
   for (std::size_t i = 1; i < w.size(); ++i) {
     EXPECT_TRUE(f.bounds.contains(w[i].position_m));
     EXPECT_TRUE(std::isfinite(w[i].yaw_rad));
-    if (i >= 2) EXPECT_TRUE(f.collision->segmentFree(w[i - 1].position_m, w[i].position_m)) << i;
+    if (i >= 2) {
+      EXPECT_TRUE(f.collision->segmentFree(w[i - 1].position_m, w[i].position_m)) << i;
+    }
   }
   EXPECT_TRUE(f.collision->isFree(w.back().position_m));
   EXPECT_GT(r.trajectory.expected_time_s, 0.0);
@@ -120,8 +122,8 @@ TEST_P(PlannerConformance, UnknownParameterIsAConfigError) {
   EXPECT_THROW((void)builtins().create(GetParam(), p), ConfigError);
 }
 
-INSTANTIATE_TEST_SUITE_P(Builtin, PlannerConformance, ::testing::Values("dep"),
-                         [](const auto& info) { return info.param; });
+INSTANTIATE_TEST_SUITE_P(Builtin, PlannerConformance, ::testing::Values("dep", "frontier"),
+                         [](const auto& param_info) { return param_info.param; });
 
 }  // namespace
 }  // namespace dep

@@ -8,6 +8,7 @@ dep_add_test(test_planning
     test_collision_checker.cc
     test_gain_evaluator.cc
     test_param_set_registry.cc
+    test_free_space_search.cc
   LIBS dep::planning)
 # Each part keeps its own test target in its own file.
 foreach(part tracker optimizer)

@@ -1,0 +1,48 @@
+#pragma once
+/// @file Helpers the baseline planners share to turn a path into a trajectory and to check it the
+/// way the vehicle will fly it: yaw along the direction of travel, a look-around at the goal, the
+/// blended motion from the current state, and checks of that motion against the map and the
+/// tracked obstacles.
+
+#include <vector>
+
+#include "dep/core/types.h"
+#include "dep/geometry/trajectory_time.h"
+#include "dep/planning/exploration_planner.h"
+#include "dep/planning/obstacle_predictor.h"
+
+namespace dep {
+
+/// Poses for `points` (points.front() is the robot, which keeps `current`'s yaw): every later
+/// point faces the direction it is flown to from the previous one (a pure climb keeps the previous
+/// yaw), so the camera looks where the robot goes.
+[[nodiscard]] std::vector<Pose> travelPoses(const Pose& current, const std::vector<Vec3>& points);
+
+/// Appends a full turn in place at the last pose: four quarter turns (the vehicle model takes the
+/// shortest turn between waypoints, so steps must stay below pi).
+void appendLookAround(std::vector<Pose>& poses);
+
+/// The motion the vehicle flies from the request's state (position, velocity, yaw) through
+/// `poses` (poses.front() is the robot itself); a single pose is braking to a stop.
+[[nodiscard]] TrajectoryProfile flownProfile(const PlanningContext& context,
+                                             const MotionModelParams& model,
+                                             const PlanningRequest& request,
+                                             const std::vector<Pose>& poses);
+
+/// True if the profile's box leaves the checker's free space anywhere (sampled every 5 cm of
+/// travel at full speed). Within 0.3 m of `start` it is not checked when the box does not fit at
+/// the start itself (the robot may stand closer to a surface than the checked box allows).
+[[nodiscard]] bool profileLeavesFreeSpace(const CollisionChecker& checker,
+                                          const TrajectoryProfile& profile, const Vec3& start,
+                                          double max_speed_mps);
+
+/// True if a tracked obstacle threatens the profile started at `now_s` (findThreat over the
+/// threat horizon); false without a predictor or obstacles.
+[[nodiscard]] bool profileThreatened(const ObstaclePredictor* predictor,
+                                     const TrajectoryProfile& profile, double now_s,
+                                     const Vec3& robot_half_extent_m, const ThreatParams& params);
+
+/// Total length of a polyline [m].
+[[nodiscard]] double polylineLength_m(const std::vector<Vec3>& points);
+
+}  // namespace dep

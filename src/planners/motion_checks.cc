@@ -1,0 +1,69 @@
+#include "dep/planners/motion_checks.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "dep/planning/collision_checker.h"
+
+namespace dep {
+
+std::vector<Pose> travelPoses(const Pose& current, const std::vector<Vec3>& points) {
+  std::vector<Pose> out;
+  if (points.empty()) return out;
+  out.push_back({points.front(), current.yaw_rad});
+  double yaw = current.yaw_rad;
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    const Vec3 d = points[i] - points[i - 1];
+    if (std::hypot(d.x(), d.y()) > 1e-6) yaw = std::atan2(d.y(), d.x());
+    out.push_back({points[i], yaw});
+  }
+  return out;
+}
+
+void appendLookAround(std::vector<Pose>& poses) {
+  if (poses.empty()) return;
+  const Pose last = poses.back();
+  for (int k = 1; k <= 4; ++k) {
+    poses.push_back({last.position_m, wrapAngle(last.yaw_rad + k * 0.5 * std::numbers::pi)});
+  }
+}
+
+TrajectoryProfile flownProfile(const PlanningContext& context, const MotionModelParams& model,
+                               const PlanningRequest& request, const std::vector<Pose>& poses) {
+  MotionState start;
+  start.position_m = request.current.position_m;
+  start.velocity_mps = request.velocity_mps;
+  start.yaw_rad = request.current.yaw_rad;
+  if (poses.size() < 2) return TrajectoryProfile::brake(context.robot, model, start);
+  const std::vector<Pose> rest(poses.begin() + 1, poses.end());
+  return TrajectoryProfile::fromWaypoints(context.robot, model, start, rest);
+}
+
+bool profileLeavesFreeSpace(const CollisionChecker& checker, const TrajectoryProfile& profile,
+                            const Vec3& start, double max_speed_mps) {
+  const bool start_free = checker.isFree(start);
+  const double dt = 0.05 / max_speed_mps;
+  for (double t = 0.0; t <= profile.duration_s() + dt; t += dt) {
+    const Vec3 p = profile.sample(t).position_m;
+    if (!start_free && (p - start).norm() < 0.3) continue;
+    if (!checker.isFree(p)) return true;
+  }
+  return false;
+}
+
+bool profileThreatened(const ObstaclePredictor* predictor, const TrajectoryProfile& profile,
+                       double now_s, const Vec3& robot_half_extent_m, const ThreatParams& params) {
+  if (predictor == nullptr || predictor->obstacles().empty()) return false;
+  return findThreat(
+             *predictor, [&](double t) { return profile.sample(t - now_s).position_m; }, now_s,
+             robot_half_extent_m, params)
+      .threatened;
+}
+
+double polylineLength_m(const std::vector<Vec3>& points) {
+  double l = 0.0;
+  for (std::size_t i = 1; i < points.size(); ++i) l += (points[i] - points[i - 1]).norm();
+  return l;
+}
+
+}  // namespace dep

@@ -1,0 +1,134 @@
+#include "dep/planning/free_space_search.h"
+
+#include <cmath>
+#include <limits>
+#include <queue>
+
+#include "dep/map/occupancy_map.h"
+#include "dep/planning/collision_checker.h"
+
+namespace dep {
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+struct Entry {
+  float dist;
+  std::int64_t k;
+  bool operator>(const Entry& o) const { return dist != o.dist ? dist > o.dist : k > o.k; }
+};
+
+}  // namespace
+
+FreeSpaceSearch::FreeSpaceSearch(const CollisionChecker& checker, const Vec3& start,
+                                 const StopAt& stop_at, double max_distance_m)
+    : map_(checker.map()), start_(start), range_(checker.map().range()) {
+  const std::int64_t n = range_.count();
+  dist_.assign(static_cast<std::size_t>(n), kInf);
+  parent_.assign(static_cast<std::size_t>(n), -1);
+  done_.assign(static_cast<std::size_t>(n), 0);
+  // Whether the box fits at a voxel centre: 0 unknown yet, 1 free, 2 not.
+  std::vector<std::uint8_t> fits(static_cast<std::size_t>(n), 0);
+  const VoxelLattice& lattice = map_.lattice();
+  auto fitsAt = [&](std::int64_t k) {
+    auto& f = fits[static_cast<std::size_t>(k)];
+    if (f == 0) f = checker.isFree(lattice.center(range_.fromLinear(k))) ? 1 : 2;
+    return f == 1;
+  };
+
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  const VoxelIndex s = lattice.indexOf(start);
+  if (range_.contains(s) && fitsAt(range_.linear(s))) {
+    const std::int64_t k = range_.linear(s);
+    dist_[static_cast<std::size_t>(k)] = static_cast<float>((lattice.center(s) - start).norm());
+    open.push({dist_[static_cast<std::size_t>(k)], k});
+  } else {
+    // The robot stands where its checked box does not fit (closer to a surface than the margin):
+    // begin at the free voxels next to it.
+    for (int dz = -1; dz <= 1; ++dz) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const VoxelIndex v = s + VoxelIndex(dx, dy, dz);
+          if (!range_.contains(v)) continue;
+          const std::int64_t k = range_.linear(v);
+          if (!fitsAt(k)) continue;
+          dist_[static_cast<std::size_t>(k)] =
+              static_cast<float>((lattice.center(v) - start).norm());
+          open.push({dist_[static_cast<std::size_t>(k)], k});
+        }
+      }
+    }
+  }
+
+  const double res = lattice.resolution();
+  while (!open.empty()) {
+    const Entry e = open.top();
+    open.pop();
+    auto& done = done_[static_cast<std::size_t>(e.k)];
+    if (done != 0 || e.dist > dist_[static_cast<std::size_t>(e.k)]) continue;
+    done = 1;
+    ++settled_;
+    const VoxelIndex v = range_.fromLinear(e.k);
+    if (stop_at && stop_at(v, e.dist)) {
+      stopped_ = v;
+      return;
+    }
+    if (e.dist > max_distance_m) continue;
+    const Vec3 c = lattice.center(v);
+    for (int dz = -1; dz <= 1; ++dz) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int axes = std::abs(dx) + std::abs(dy) + std::abs(dz);
+          if (axes == 0) continue;
+          const VoxelIndex w = v + VoxelIndex(dx, dy, dz);
+          if (!range_.contains(w)) continue;
+          const std::int64_t k = range_.linear(w);
+          if (done_[static_cast<std::size_t>(k)] != 0) continue;
+          const float nd = e.dist + static_cast<float>(res * std::sqrt(static_cast<double>(axes)));
+          if (nd >= dist_[static_cast<std::size_t>(k)]) continue;
+          if (!fitsAt(k)) continue;
+          // A face step sweeps exactly the union of the two boxes (the step is shorter than the
+          // box); a diagonal one also sweeps corners outside both.
+          if (axes > 1 && !checker.segmentFree(c, lattice.center(w))) continue;
+          dist_[static_cast<std::size_t>(k)] = nd;
+          parent_[static_cast<std::size_t>(k)] = e.k;
+          open.push({nd, k});
+        }
+      }
+    }
+  }
+}
+
+bool FreeSpaceSearch::reached(const VoxelIndex& voxel) const {
+  return range_.contains(voxel) && done_[static_cast<std::size_t>(range_.linear(voxel))] != 0;
+}
+
+double FreeSpaceSearch::distance_m(const VoxelIndex& voxel) const {
+  if (!reached(voxel)) return std::numeric_limits<double>::infinity();
+  return dist_[static_cast<std::size_t>(range_.linear(voxel))];
+}
+
+std::vector<Vec3> FreeSpaceSearch::pathTo(const VoxelIndex& voxel) const {
+  if (!reached(voxel)) return {};
+  std::vector<Vec3> reversed;
+  for (std::int64_t k = range_.linear(voxel); k >= 0; k = parent_[static_cast<std::size_t>(k)]) {
+    reversed.push_back(map_.lattice().center(range_.fromLinear(k)));
+  }
+  reversed.push_back(start_);
+  return {reversed.rbegin(), reversed.rend()};
+}
+
+std::vector<Vec3> shortcutPath(const CollisionChecker& checker, const std::vector<Vec3>& path) {
+  if (path.size() <= 2) return path;
+  std::vector<Vec3> out{path.front()};
+  std::size_t i = 0;
+  while (i + 1 < path.size()) {
+    std::size_t j = i + 1;
+    while (j + 1 < path.size() && checker.segmentFree(path[i], path[j + 1])) ++j;
+    out.push_back(path[j]);
+    i = j;
+  }
+  return out;
+}
+
+}  // namespace dep
