@@ -4,6 +4,7 @@
 
 #include "dep/planners/dep/dep_planner.h"
 #include "dep/planners/frontier/frontier_planner.h"
+#include "dep/planners/rhnbv/rhnbv_planner.h"
 
 namespace dep {
 
@@ -19,6 +20,12 @@ void registerBuiltinPlanners(PlannerRegistry& registry) {
                "cluster by path length, look around, repeat",
                [](const ParamSet& params) -> std::unique_ptr<ExplorationPlanner> {
                  return std::make_unique<FrontierPlanner>(FrontierParams::fromParams(params));
+               });
+  registry.add("rhnbv",
+               "Receding Horizon Next-Best-View (Bircher et al., ICRA 2016): random tree, "
+               "discounted unknown-volume gain, first edge of the best branch",
+               [](const ParamSet& params) -> std::unique_ptr<ExplorationPlanner> {
+                 return std::make_unique<RhNbvPlanner>(RhNbvParams::fromParams(params));
                });
 }
 

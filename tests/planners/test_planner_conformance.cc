@@ -122,7 +122,7 @@ TEST_P(PlannerConformance, UnknownParameterIsAConfigError) {
   EXPECT_THROW((void)builtins().create(GetParam(), p), ConfigError);
 }
 
-INSTANTIATE_TEST_SUITE_P(Builtin, PlannerConformance, ::testing::Values("dep", "frontier"),
+INSTANTIATE_TEST_SUITE_P(Builtin, PlannerConformance, ::testing::Values("dep", "frontier", "rhnbv"),
                          [](const auto& param_info) { return param_info.param; });
 
 }  // namespace
