@@ -4,6 +4,7 @@ dep_add_component(planners SOURCES
   dep/dep_planner.cc
   frontier/frontier_planner.cc
   rhnbv/rhnbv_planner.cc
+  aep/aep_planner.cc
   motion_checks.cc
   builtin_planners.cc)
 target_link_libraries(dep_planners PUBLIC dep_planning dep_map dep_core dep_geometry)

@@ -2,6 +2,7 @@
 
 #include <memory>
 
+#include "dep/planners/aep/aep_planner.h"
 #include "dep/planners/dep/dep_planner.h"
 #include "dep/planners/frontier/frontier_planner.h"
 #include "dep/planners/rhnbv/rhnbv_planner.h"
@@ -9,6 +10,12 @@
 namespace dep {
 
 void registerBuiltinPlanners(PlannerRegistry& registry) {
+  registry.add("aep",
+               "Autonomous Exploration Planner (Selin et al., RA-L 2019): RRT with best-yaw gain, "
+               "GP-predicted cached gains, frontier stage to cached high-gain nodes",
+               [](const ParamSet& params) -> std::unique_ptr<ExplorationPlanner> {
+                 return std::make_unique<AepPlanner>(AepParams::fromParams(params));
+               });
   registry.add("dep",
                "Dynamic Exploration Planner (Xu, Deng & Shimada, RA-L 2021): incremental PRM, "
                "weighted per-yaw gain, gain-rate selection, ESDF refinement, roadmap replanning",

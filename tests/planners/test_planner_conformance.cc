@@ -122,7 +122,8 @@ TEST_P(PlannerConformance, UnknownParameterIsAConfigError) {
   EXPECT_THROW((void)builtins().create(GetParam(), p), ConfigError);
 }
 
-INSTANTIATE_TEST_SUITE_P(Builtin, PlannerConformance, ::testing::Values("dep", "frontier", "rhnbv"),
+INSTANTIATE_TEST_SUITE_P(Builtin, PlannerConformance,
+                         ::testing::Values("dep", "frontier", "rhnbv", "aep"),
                          [](const auto& param_info) { return param_info.param; });
 
 }  // namespace
