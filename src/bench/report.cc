@@ -43,6 +43,14 @@ class JsonFile {
       begin = dot + 1;
     }
   }
+  [[nodiscard]] bool has(const std::string& dotted) const {
+    try {
+      (void)at(dotted);
+      return true;
+    } catch (const ConfigError&) {
+      return false;
+    }
+  }
   [[nodiscard]] double number(const std::string& key) const {
     const Json& j = at(key);
     if (!j.is_number()) throw ConfigError(where(key), "expected a number");
@@ -201,6 +209,7 @@ BenchRow readBenchRow(const fs::path& run_dir, const BenchRun& run) {
   r.opt_time_ratio = m.numberOrNull("optimization/time_ratio");
   r.opt_length_ratio = m.numberOrNull("optimization/length_ratio");
   r.opt_distance_ratio = m.numberOrNull("optimization/distance_ratio");
+  if (m.has("reference/t_min_s")) r.t_min_s = m.numberOrNull("reference/t_min_s");
   r.compute_mode = m.text("compute_mode");
   r.version = m.text("version");
   r.params_json = m.at("params").dump();
@@ -317,6 +326,7 @@ std::string resultsJsonl(const std::vector<BenchRow>& rows, const fs::path& rela
     j["replan_time_ms"] = {{"count", r.replan_ms.size()},
                            {"median", rs ? Json(rs->median) : Json(nullptr)},
                            {"p95", rs ? Json(rs->p95) : Json(nullptr)}};
+    j["t_min_s"] = opt(r.t_min_s);
     j["compute_mode"] = r.compute_mode;
     j["version"] = r.version;
     j["machine"] = Json::parse(r.machine_json);
@@ -373,11 +383,22 @@ std::string reportMarkdown(const BenchRows& found, const std::vector<fs::path>& 
                    return r.timeOrDuration_s();
                  })).value_or(0.0);
     }
+    std::optional<double> t_min;
+    for (const auto& [p, g] : planners) {
+      for (const BenchRow* row : g) {
+        if (row->t_min_s) t_min = row->t_min_s;
+      }
+    }
     md << "### " << scenario << "\n\n";
+    if (t_min) {
+      md << "Loose lower bound T_min = " << fmt(*t_min, 1)
+         << " s (the observable floor swept by the camera's range at top speed; "
+            "docs/benchmarking.md).\n\n";
+    }
     md << "| planner | runs | complete | exploration time [s] | path length [m] | compute time "
           "[s] | compute / time | time to 90 % [s] | time to 95 % [s] | final coverage | mean "
-          "speed [m/s] | T / T_oracle |\n";
-    md << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+          "speed [m/s] | T / T_oracle | T / T_min |\n";
+    md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& [planner, g] : planners) {
       int complete = 0;
       for (const BenchRow* r : g) complete += r->status == "complete" ? 1 : 0;
@@ -400,7 +421,8 @@ std::string reportMarkdown(const BenchRows& found, const std::vector<fs::path>& 
                 collectOpt(g, [](const BenchRow& r) { return r.time_to_coverage_s.at("0.95"); }), 1)
          << " | " << fmtMeanStd(collect(g, [](const BenchRow& r) { return r.coverage_final; }), 3)
          << " | " << fmtMeanStd(collect(g, [](const BenchRow& r) { return r.mean_speed_mps; }), 3)
-         << " | " << ratio << " |\n";
+         << " | " << ratio << " | "
+         << (t_min && *t_min > 0 ? fmt(*meanOf(times) / *t_min, 2) : std::string("-")) << " |\n";
     }
     md << "\n";
   }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <set>
 #include <stdexcept>
 
 namespace dep {
@@ -49,6 +51,19 @@ void CoverageTracker::recount(const OccupancyMap& map) {
 double CoverageTracker::coverage() const {
   if (observable_.voxels.empty()) return 1.0;
   return static_cast<double>(covered_) / static_cast<double>(observable_.voxels.size());
+}
+
+double observableArea_m2(const ObservableSet& observable) {
+  std::set<std::pair<int, int>> columns;
+  for (const VoxelIndex& v : observable.voxels) columns.emplace(v.x(), v.y());
+  const double res = observable.lattice.resolution();
+  return static_cast<double>(columns.size()) * res * res;
+}
+
+double lowerBoundTime_s(double area_m2, double range_m, double max_speed_mps) {
+  const double length_m =
+      std::max(0.0, area_m2 - std::numbers::pi * range_m * range_m) / (2.0 * range_m);
+  return length_m / max_speed_mps;
 }
 
 double computeCoverage(const OccupancyMap& map, const ObservableSet& observable) {

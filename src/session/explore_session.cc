@@ -280,6 +280,9 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
 
   CoverageTracker coverage(sim.groundTruth().observableSet(scenario.start.position_m));
   rec.observable_voxels = coverage.size();
+  rec.observable_area_m2 = observableArea_m2(coverage.observable());
+  rec.t_min_s = lowerBoundTime_s(rec.observable_area_m2, sim.camera().model().range_m(),
+                                 scenario.robot.max_speed_mps);
   Vehicle& vehicle = sim.vehicle();
   const Vec3 robot_half_m = 0.5 * scenario.robot.size_m;
   const std::vector<Walker>& walkers = sim.walkers();

@@ -40,6 +40,9 @@ FlyResult runFly(const Scenario& scenario, const FlyOptions& options) {
 
   CoverageTracker coverage(sim.groundTruth().observableSet(scenario.start.position_m));
   rec.observable_voxels = coverage.size();
+  rec.observable_area_m2 = observableArea_m2(coverage.observable());
+  rec.t_min_s = lowerBoundTime_s(rec.observable_area_m2, sim.camera().model().range_m(),
+                                 scenario.robot.max_speed_mps);
 
   Vehicle& vehicle = sim.vehicle();
   bool path_sent = false;

@@ -176,6 +176,8 @@ std::string metricsJson(const RunRecord& r, const std::string& params_json) {
   j["coverage_final"] = number(r.finalCoverage());
   j["explored_volume_m3"] = number(r.finalExploredVolume_m3());
   j["observable_voxels"] = r.observable_voxels;
+  j["reference"] = {{"observable_area_m2", number(r.observable_area_m2)},
+                    {"t_min_s", number(r.t_min_s)}};
   j["path_length_m"] = number(r.path_length_m);
   j["mean_speed_mps"] = number(r.meanSpeed_mps());
   j["frames"] = r.frames;

@@ -95,3 +95,24 @@ TEST(Coverage, IncrementalTrackerMatchesBruteForceOverRealFrames) {
 
 }  // namespace
 }  // namespace dep
+
+namespace dep {
+namespace {
+
+TEST(Coverage, ObservableAreaCountsVoxelColumnsOnce) {
+  ObservableSet o;
+  o.lattice = VoxelLattice(0.2);
+  // Three columns, one of them three voxels tall.
+  o.voxels = {{0, 0, 0}, {0, 0, 1}, {0, 0, 2}, {1, 0, 0}, {5, 7, 3}};
+  EXPECT_NEAR(observableArea_m2(o), 3 * 0.04, 1e-12);
+}
+
+TEST(Coverage, LowerBoundTimeIsTheSweptStripOverTheTopSpeed) {
+  // 200 m^2, r = 4 m, 0.3 m/s: L = (200 - 16 pi) / 8 m.
+  EXPECT_NEAR(lowerBoundTime_s(200.0, 4.0, 0.3), (200.0 - 16.0 * std::numbers::pi) / 8.0 / 0.3,
+              1e-9);
+  EXPECT_DOUBLE_EQ(lowerBoundTime_s(10.0, 4.0, 0.3), 0.0);  // one view sees it all
+}
+
+}  // namespace
+}  // namespace dep

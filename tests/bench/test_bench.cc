@@ -175,6 +175,7 @@ void writeEpisode(const fs::path& out, const dep::BenchRun& run, double explorat
   m["collisions"] = {{"static", 0}, {"dynamic", dynamic}};
   m["min_walker_clearance_m"] = 0.5;
   m["optimization"] = {{"time_ratio", 0.9}, {"length_ratio", 0.8}, {"distance_ratio", 1.1}};
+  m["reference"] = {{"observable_area_m2", 100.0}, {"t_min_s", 40.0}};
   m["compute_mode"] = "deterministic";
   m["version"] = "test";
   m["params"] = {{"dep", {{"n_max", 50}}}};
@@ -213,7 +214,9 @@ TEST(BenchReport, MergesShardsAndComputesTheTables) {
   const std::string md = dep::reportMarkdown(found, {a, b}, {}, "no plots here");
   // dep: times 100, 140 -> 120 ± 28.3; T / T_oracle = 120 / 50.
   EXPECT_NE(md.find("| dep | 2 | 2 | 120.0 ± 28.3 | 32.0 ± 2.8 |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| 2.40 |"), std::string::npos) << md;
+  // ... and T / T_min = 120 / 40.
+  EXPECT_NE(md.find("| 2.40 | 3.00 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("T_min = 40.0 s"), std::string::npos) << md;
   // frontier reached 95 % in one run of two.
   EXPECT_NE(md.find("150.0 ± 0.0 (1/2)"), std::string::npos) << md;
   // Replans pooled over runs: 1, 3, 2 ms -> median 2.

@@ -32,6 +32,9 @@ struct BenchRow {
   int dynamic_collisions = 0;
   std::optional<double> min_walker_clearance_m;
   std::optional<double> opt_time_ratio, opt_length_ratio, opt_distance_ratio;
+  /// The scenario's loose lower bound on exploration time (metrics.json reference.t_min_s;
+  /// none in episodes written before it existed).
+  std::optional<double> t_min_s;
   std::vector<double> plan_ms;    ///< measured CPU time of every full iteration [ms]
   std::vector<double> replan_ms;  ///< ... of every replan [ms]
   std::string compute_mode;       ///< measured | deterministic

@@ -35,6 +35,15 @@ class CoverageTracker {
   std::int64_t covered_ = 0;
 };
 
+/// The observable floor area A_obs [m^2]: the area of O's voxel columns (the xy cells holding at
+/// least one member), for the loose lower bound below.
+[[nodiscard]] double observableArea_m2(const ObservableSet& observable);
+
+/// The loose lower bound on exploration time of ../shared/docs/baselines.md [s]: a path of length
+/// L with sensor range r sees at most 2 r L + pi r^2 of floor, so covering A_obs needs
+/// L >= (A_obs - pi r^2) / (2 r), flown at max_speed at best (0 when A_obs <= pi r^2).
+[[nodiscard]] double lowerBoundTime_s(double area_m2, double range_m, double max_speed_mps);
+
 /// Brute-force coverage for tests: fraction of O's voxels known in `map`.
 [[nodiscard]] double computeCoverage(const OccupancyMap& map, const ObservableSet& observable);
 

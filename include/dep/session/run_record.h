@@ -127,6 +127,8 @@ struct RunRecord {
   double path_length_m = 0.0;
   std::int64_t frames = 0;
   std::int64_t observable_voxels = 0;
+  double observable_area_m2 = 0.0;  ///< A_obs (observableArea_m2)
+  double t_min_s = 0.0;  ///< the loose lower bound on exploration time (lowerBoundTime_s)
   /// Extra scalar metrics (name, value), written into metrics.json in this order.
   std::vector<std::pair<std::string, double>> extra;
   /// Set for mode "explore" (the planner-side metrics); absent for "fly".
