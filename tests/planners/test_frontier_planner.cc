@@ -58,6 +58,37 @@ TEST(FrontierPlanner, WithoutLookAroundTheTrajectoryEndsAtTheViewpoint) {
   EXPECT_GT((w.back().position_m - w[w.size() - 2].position_m).norm(), 1e-3);
 }
 
+// True if the trajectory ends with a turn in place (its last four poses at one position).
+bool endsWithATurn(const PlanningResult& r) {
+  const auto& w = r.trajectory.waypoints;
+  if (w.size() < 5) return false;
+  for (std::size_t k = w.size() - 4; k < w.size(); ++k) {
+    if ((w[k].position_m - w[k - 1].position_m).norm() > 1e-12) return false;
+  }
+  return true;
+}
+
+TEST(FrontierPlanner, NoSecondTurnWithinTheSpacingOfTheLast) {
+  // Planned twice from the same place (the first trajectory was cut short), the same goal comes
+  // back: the second time it has no turn, unless the spacing is 0.
+  for (const double spacing : {1.0, 0.0}) {
+    RoomMap m;
+    FrontierParams p;
+    p.look_around_spacing_m = spacing;
+    FrontierPlanner planner(p);
+    planner.setup(m.context);
+    const PlanningResult a = planner.plan(RoomMap::at(kStart), {});
+    const PlanningResult b = planner.plan(RoomMap::at(kStart, 5.0), {});
+    ASSERT_EQ(a.status, PlanningStatus::kTrajectory);
+    ASSERT_EQ(b.status, PlanningStatus::kTrajectory);
+    EXPECT_LT((a.trajectory.waypoints.back().position_m - b.trajectory.waypoints.back().position_m)
+                  .norm(),
+              1e-9);
+    EXPECT_TRUE(endsWithATurn(a));
+    EXPECT_EQ(endsWithATurn(b), spacing == 0.0) << spacing;
+  }
+}
+
 TEST(FrontierPlanner, UnreachableAndSmallFrontiersEndTheExploration) {
   // East opening closed: only the cut-off west one is left.
   RoomMap closed(0.0);

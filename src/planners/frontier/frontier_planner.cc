@@ -24,6 +24,7 @@ void visit(FrontierParams& p, const detail::ParamFields& f) {
   f.real("visited_radius_m", p.visited_radius_m);
   f.real("reached_radius_m", p.reached_radius_m);
   f.flag("look_around", p.look_around);
+  f.real("look_around_spacing_m", p.look_around_spacing_m);
   f.integer("max_candidates", p.max_candidates);
   f.real("motion.corner_tolerance_m", p.motion.corner_tolerance_m);
   f.real("threat.horizon_s", p.threat.horizon_s);
@@ -58,6 +59,7 @@ void FrontierParams::validate(const std::string& prefix) const {
   requireInRange(view_distance_m, 0.0, 10.0, f + "view_distance_m");
   requireInRange(visited_radius_m, 0.0, 10.0, f + "visited_radius_m");
   requireInRange(reached_radius_m, 0.0, 10.0, f + "reached_radius_m");
+  requireInRange(look_around_spacing_m, 0.0, 100.0, f + "look_around_spacing_m");
   if (max_candidates < 1 || max_candidates > 1000) {
     throw ConfigError(f + "max_candidates",
                       "must be in [1, 1000], got " + std::to_string(max_candidates));
@@ -95,6 +97,7 @@ void FrontierPlanner::clear() {
   clusters_.clear();
   dropped_.clear();
   goal_voxels_.clear();
+  last_turn_.reset();
   visited_goals_ = 0;
   last_goal_.reset();
   last_path_.clear();
@@ -156,28 +159,40 @@ PlanningResult FrontierPlanner::plan(const PlanningRequest& request,
     const Vec3 d = to - from;
     return std::abs(d.z()) <= slope * std::hypot(d.x(), d.y());
   };
-  // The goal just reached: its look-around had in view, in free line of sight, every frontier
-  // voxel within visited_radius_m that passes inView; those still frontier cannot be resolved
-  // from there and are dropped for good.
+  // The goal just reached: its look-around had in view, in free line of sight, every known voxel
+  // within visited_radius_m that passes inView; those that are (or later turn) frontier cannot
+  // be resolved from there and are dropped for good. Known voxels, not only the frontier ones of
+  // the moment: a surface voxel whose state flickers between occupied and free would otherwise
+  // make a "new" frontier at every visit (cafe seed 1 went back and forth between two goals 1.8 m
+  // apart for the last 200 s).
   if (last_goal_ && (here - *last_goal_).norm() <= params_.reached_radius_m) {
     const Vec3 g = *last_goal_;
     int dropped = 0;
-    const double r2 = params_.visited_radius_m * params_.visited_radius_m;
-    for (const std::int64_t k : frontier_list) {
-      const Vec3 c = lattice.center(range.fromLinear(k));
-      if ((c - g).squaredNorm() <= r2 && inView(g, c) && lineOfSight(map, g, c)) {
-        dropped_[static_cast<std::size_t>(k)] = 1;
-        ++dropped;
+    const double r = params_.visited_radius_m;
+    const VoxelIndex lo = lattice.indexOf(g - Vec3::Constant(r));
+    const VoxelIndex hi = lattice.indexOf(g + Vec3::Constant(r));
+    for (int z = lo.z(); z <= hi.z(); ++z) {
+      for (int y = lo.y(); y <= hi.y(); ++y) {
+        for (int x = lo.x(); x <= hi.x(); ++x) {
+          const VoxelIndex v(x, y, z);
+          if (!range.contains(v) || map.state(v) == VoxelState::kUnknown) continue;
+          const std::int64_t k = range.linear(v);
+          if (dropped_[static_cast<std::size_t>(k)] != 0) continue;
+          const Vec3 c = lattice.center(v);
+          if ((c - g).squaredNorm() <= r * r && inView(g, c) && lineOfSight(map, g, c)) {
+            dropped_[static_cast<std::size_t>(k)] = 1;
+            dropped += frontier[static_cast<std::size_t>(k)] != 0 ? 1 : 0;
+          }
+        }
       }
     }
     // The voxels the goal was chosen for go too, line of sight or not: a look-around next to
     // them did not resolve them, and each visit must settle something, or the robot could
     // circle between a few viewpoints for ever.
     for (const std::int64_t k : goal_voxels_) {
-      if (frontier[static_cast<std::size_t>(k)] != 0 &&
-          dropped_[static_cast<std::size_t>(k)] == 0) {
+      if (dropped_[static_cast<std::size_t>(k)] == 0) {
         dropped_[static_cast<std::size_t>(k)] = 1;
-        ++dropped;
+        dropped += frontier[static_cast<std::size_t>(k)] != 0 ? 1 : 0;
       }
     }
     context_.log.debug("frontier: goal reached; " + std::to_string(dropped) +
@@ -303,7 +318,12 @@ PlanningResult FrontierPlanner::plan(const PlanningRequest& request,
     std::vector<Pose> poses = travelPoses(request.current, points);
     const Vec3 to = clusters_[static_cast<std::size_t>(id)].centroid_m - poses.back().position_m;
     if (std::hypot(to.x(), to.y()) > 0.1) poses.back().yaw_rad = std::atan2(to.y(), to.x());
-    if (params_.look_around) appendLookAround(poses);
+    // A full turn at every goal, except one this close to the last turn: that one has seen what
+    // a new turn would see, and the robot only faces the cluster.
+    const bool turn =
+        params_.look_around && (!last_turn_ || (poses.back().position_m - *last_turn_).norm() >=
+                                                   params_.look_around_spacing_m);
+    if (turn) appendLookAround(poses);
     const TrajectoryProfile profile = flownProfile(context_, params_.motion, request, poses);
     const bool leaves =
         profileLeavesFreeSpace(*tight_, profile, here, context_.robot.max_speed_mps);
@@ -333,6 +353,7 @@ PlanningResult FrontierPlanner::plan(const PlanningRequest& request,
     result.stats.emplace_back("goal_distance_m", search.distance_m(goal));
     result.stats.emplace_back("searched_voxels", static_cast<double>(search.settledCount()));
     last_goal_ = poses.back().position_m;
+    if (turn) last_turn_ = poses.back().position_m;
     // The cluster's voxels near the goal and in its view: what this goal is for.
     goal_voxels_.clear();
     for (std::int64_t k = 0; k < n; ++k) {

@@ -36,6 +36,9 @@ struct FrontierParams {
   /// Turn a full circle at every goal (Yamauchi's robot took a 360 degree sonar scan), default
   /// true.
   bool look_around = true;
+  /// No full turn at a goal within this of the last one [m], default 1.0 (a quarter of the camera
+  /// range): the last turn saw what it would see; the robot then only faces the cluster.
+  double look_around_spacing_m = 1.0;
   /// Clusters tried, nearest first, when the paths to nearer ones are threatened by a tracked
   /// person, default 8.
   int max_candidates = 8;
@@ -94,6 +97,7 @@ class FrontierPlanner : public ExplorationPlanner {
   std::vector<std::int64_t> goal_voxels_;  // the frontier voxels the current goal is for
   int visited_goals_ = 0;
   std::optional<Vec3> last_goal_;
+  std::optional<Vec3> last_turn_;  // where the last full turn was
   std::vector<Pose> last_path_;
 };
 
