@@ -138,6 +138,31 @@ pid_t spawnEpisode(const fs::path& exe, const ChildGlobals& g, const dep::BenchS
   return pid;
 }
 
+// Runs `args` (no shell), its stdout to stderr (or nowhere when quiet); returns its exit code,
+// or -1 if it could not start or did not exit normally.
+int runTool(const std::vector<std::string>& args, bool quiet) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (quiet) {
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  } else {
+    posix_spawn_file_actions_adddup2(&actions, STDERR_FILENO, STDOUT_FILENO);
+  }
+  std::vector<std::string> copy = args;
+  std::vector<char*> argv;
+  for (auto& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) return -1;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return -1;
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
 // Where tools/bench_plots.py is: $DEP_TOOLS_DIR, the install's share/dep/tools, the source tree.
 fs::path plotScript() {
   std::vector<fs::path> candidates;
@@ -354,10 +379,13 @@ int runReportCommand(const ChildGlobals& g, const ReportArgs& a) {
     std::error_code ec;
     // Debian's interpreter first: it is the one with Debian's matplotlib.
     const std::string python = fs::exists("/usr/bin/python3", ec) ? "/usr/bin/python3" : "python3";
-    const std::string cmd = python + " '" + script.string() + "' --results '" +
-                            (out / "results.jsonl").string() + "' --out '" + plot_dir.string() +
-                            "'" + (g.quiet ? " >/dev/null" : " 1>&2");
-    const int rc = std::system(cmd.c_str());
+    const std::vector<std::string> args = {python,      script.string(),
+                                           "--results", (out / "results.jsonl").string(),
+                                           "--out",     plot_dir.string()};
+    std::string cmd;
+    for (const auto& arg : args) cmd += (cmd.empty() ? "" : " ") + arg;
+    fs::remove(plot_dir / "plots.json", ec);  // a stale manifest must not pass for this run's
+    const int rc = runTool(args, g.quiet);
     const fs::path manifest = plot_dir / "plots.json";
     if (rc != 0 || !fs::is_regular_file(manifest, ec)) {
       note = "Plots were not made: `" + cmd +
