@@ -1,5 +1,6 @@
 #include "dep/planners/motion_checks.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -58,6 +59,37 @@ bool profileThreatened(const ObstaclePredictor* predictor, const TrajectoryProfi
              *predictor, [&](double t) { return profile.sample(t - now_s).position_m; }, now_s,
              robot_half_extent_m, params)
       .threatened;
+}
+
+std::optional<TrajectoryProfile> safeFlownProfile(
+    const PlanningContext& context, const CollisionChecker& bare, const MotionModelParams& model,
+    const ThreatParams& threat, const PlanningRequest& request, const std::vector<Pose>& poses,
+    bool* left_free_space) {
+  TrajectoryProfile profile = flownProfile(context, model, request, poses);
+  const bool leaves = profileLeavesFreeSpace(bare, profile, request.current.position_m,
+                                             context.robot.max_speed_mps);
+  if (left_free_space != nullptr) *left_free_space = leaves;
+  if (leaves || profileThreatened(context.obstacles, profile, request.time_s,
+                                  context.collision->halfExtent_m(), threat)) {
+    return std::nullopt;
+  }
+  return profile;
+}
+
+std::unique_ptr<CollisionChecker> bareBoxChecker(const PlanningContext& context) {
+  return std::make_unique<CollisionChecker>(
+      *context.map, context.robot,
+      CollisionParams{0.0, context.collision->params().vertical_extra_m}, context.esdf);
+}
+
+std::unique_ptr<GainEvaluator> unknownVolumeGain(const PlanningContext& context, double range_m,
+                                                 int yaw_bins) {
+  GainParams g;
+  g.yaw_bins = yaw_bins;
+  g.range_m = std::min(range_m, context.sensor.range_m);
+  g.weight_normal = g.weight_frontier = g.weight_surface = 1.0;
+  g.fov_model = GainFovModel::kPinhole;
+  return std::make_unique<GainEvaluator>(*context.map, context.sensor, g);
 }
 
 double polylineLength_m(const std::vector<Vec3>& points) {

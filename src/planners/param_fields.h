@@ -6,6 +6,9 @@
 #include <functional>
 #include <string>
 
+#include "dep/core/config_error.h"
+#include "dep/geometry/trajectory_time.h"
+#include "dep/planning/obstacle_predictor.h"
 #include "dep/planning/param_set.h"
 
 namespace dep::detail {
@@ -16,6 +19,24 @@ struct ParamFields {
   std::function<void(const std::string&, int&)> integer;
   std::function<void(const std::string&, bool&)> flag;
 };
+
+/// The "motion.*" and "threat.*" fields every baseline has.
+inline void visitMotionAndThreat(const ParamFields& f, MotionModelParams& motion,
+                                 ThreatParams& threat) {
+  f.real("motion.corner_tolerance_m", motion.corner_tolerance_m);
+  f.real("threat.horizon_s", threat.horizon_s);
+  f.real("threat.step_s", threat.step_s);
+  f.real("threat.margin_m", threat.margin_m);
+  f.real("threat.vertical_margin_m", threat.vertical_margin_m);
+}
+
+/// Throws ConfigError naming `field` unless lo <= v <= hi.
+inline void requireIntInRange(int v, int lo, int hi, const std::string& field) {
+  if (v < lo || v > hi) {
+    throw ConfigError(field, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                                 "], got " + std::to_string(v));
+  }
+}
 
 /// Reads `params` over the defaults of P through `visit`, rejects unknown keys (naming them with
 /// `prefix`) and validates.

@@ -4,11 +4,15 @@
 /// blended motion from the current state, and checks of that motion against the map and the
 /// tracked obstacles.
 
+#include <memory>
+#include <optional>
 #include <vector>
 
 #include "dep/core/types.h"
 #include "dep/geometry/trajectory_time.h"
+#include "dep/planning/collision_checker.h"
 #include "dep/planning/exploration_planner.h"
+#include "dep/planning/gain_evaluator.h"
 #include "dep/planning/obstacle_predictor.h"
 
 namespace dep {
@@ -41,6 +45,23 @@ void appendLookAround(std::vector<Pose>& poses);
 [[nodiscard]] bool profileThreatened(const ObstaclePredictor* predictor,
                                      const TrajectoryProfile& profile, double now_s,
                                      const Vec3& robot_half_extent_m, const ThreatParams& params);
+
+/// The flown motion of `poses` (flownProfile) if it stays in `bare`'s free space and no tracked
+/// obstacle threatens it (checked with the context checker's half extents and `threat`);
+/// nothing otherwise, with `*left_free_space` (optional) telling which check failed.
+[[nodiscard]] std::optional<TrajectoryProfile> safeFlownProfile(
+    const PlanningContext& context, const CollisionChecker& bare, const MotionModelParams& model,
+    const ThreatParams& threat, const PlanningRequest& request, const std::vector<Pose>& poses,
+    bool* left_free_space = nullptr);
+
+/// The bare robot box on the context's map (no safety margin, the context checker's vertical
+/// extra): the box the flown motion, which cuts corners, is checked with.
+[[nodiscard]] std::unique_ptr<CollisionChecker> bareBoxChecker(const PlanningContext& context);
+
+/// A gain evaluator counting every unknown voxel once (all class weights 1), pinhole frustum,
+/// within `range_m` (capped at the camera's range) in `yaw_bins` bins: RH-NBV's and AEP's gain.
+[[nodiscard]] std::unique_ptr<GainEvaluator> unknownVolumeGain(const PlanningContext& context,
+                                                               double range_m, int yaw_bins);
 
 /// Total length of a polyline [m].
 [[nodiscard]] double polylineLength_m(const std::vector<Vec3>& points);

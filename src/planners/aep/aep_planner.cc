@@ -8,6 +8,7 @@
 #include <set>
 
 #include "../param_fields.h"
+#include "../receding_horizon.h"
 #include "dep/core/config_error.h"
 #include "dep/map/occupancy_map.h"
 #include "dep/planners/motion_checks.h"
@@ -34,18 +35,7 @@ void visit(AepParams& p, const detail::ParamFields& f) {
   f.real("reevaluate_min_gain", p.reevaluate_min_gain);
   f.integer("yaw_bins", p.yaw_bins);
   f.integer("max_global_candidates", p.max_global_candidates);
-  f.real("motion.corner_tolerance_m", p.motion.corner_tolerance_m);
-  f.real("threat.horizon_s", p.threat.horizon_s);
-  f.real("threat.step_s", p.threat.step_s);
-  f.real("threat.margin_m", p.threat.margin_m);
-  f.real("threat.vertical_margin_m", p.threat.vertical_margin_m);
-}
-
-void requireIntInRange(int v, int lo, int hi, const std::string& field) {
-  if (v < lo || v > hi) {
-    throw ConfigError(field, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                                 "], got " + std::to_string(v));
-  }
+  detail::visitMotionAndThreat(f, p.motion, p.threat);
 }
 
 // Attempts to draw one valid local sample before the growth gives up for this plan.
@@ -57,8 +47,8 @@ void AepParams::validate(const std::string& prefix) const {
   const std::string f = prefix + ".";
   requireInRange(max_sampling_radius_m, 0.1, 1000.0, f + "max_sampling_radius_m");
   requireInRange(extension_range_m, 0.05, 20.0, f + "extension_range_m");
-  requireIntInRange(initial_iterations, 1, 100000, f + "initial_iterations");
-  requireIntInRange(cutoff_iterations, 1, 1000000, f + "cutoff_iterations");
+  detail::requireIntInRange(initial_iterations, 1, 100000, f + "initial_iterations");
+  detail::requireIntInRange(cutoff_iterations, 1, 1000000, f + "cutoff_iterations");
   if (cutoff_iterations < initial_iterations) {
     throw ConfigError(f + "cutoff_iterations", "must be at least initial_iterations (" +
                                                    std::to_string(initial_iterations) + ")");
@@ -74,8 +64,8 @@ void AepParams::validate(const std::string& prefix) const {
   requireInRange(gp_box_half_m, 0.0, 100.0, f + "gp_box_half_m");
   requireInRange(reevaluate_period_s, 0.0, 1e6, f + "reevaluate_period_s");
   requireFinite(reevaluate_min_gain, f + "reevaluate_min_gain");
-  requireIntInRange(yaw_bins, 1, 360, f + "yaw_bins");
-  requireIntInRange(max_global_candidates, 1, 1000, f + "max_global_candidates");
+  detail::requireIntInRange(yaw_bins, 1, 360, f + "yaw_bins");
+  detail::requireIntInRange(max_global_candidates, 1, 1000, f + "max_global_candidates");
   motion.validate(f + "motion");
   threat.validate(f + "threat");
 }
@@ -94,15 +84,8 @@ void AepPlanner::setup(const PlanningContext& context) {
   }
   clear();
   context_ = context;
-  GainParams g;
-  g.yaw_bins = params_.yaw_bins;
-  g.range_m = std::min(params_.gain_range_m, context.sensor.range_m);
-  g.weight_normal = g.weight_frontier = g.weight_surface = 1.0;
-  g.fov_model = GainFovModel::kPinhole;
-  gain_ = std::make_unique<GainEvaluator>(*context.map, context.sensor, g);
-  tight_ = std::make_unique<CollisionChecker>(
-      *context.map, context.robot,
-      CollisionParams{0.0, context.collision->params().vertical_extra_m}, context.esdf);
+  gain_ = unknownVolumeGain(context, params_.gain_range_m, params_.yaw_bins);
+  tight_ = bareBoxChecker(context);
   ready_ = true;
 }
 
@@ -329,33 +312,18 @@ PlanningResult AepPlanner::plan(const PlanningRequest& request, const Terminatio
 
   if (best >= 0 && tree[static_cast<std::size_t>(best)].score > params_.zero_gain) {
     // Local stage: the first edge of the best branch whose flight is safe.
-    std::vector<int> order;
-    for (int i = 1; i < static_cast<int>(tree.size()); ++i) {
-      if (tree[static_cast<std::size_t>(i)].score > params_.zero_gain) order.push_back(i);
-    }
-    std::stable_sort(order.begin(), order.end(), [&](int a, int c) {
-      return tree[static_cast<std::size_t>(a)].score > tree[static_cast<std::size_t>(c)].score;
-    });
-    for (const int goal : order) {
-      std::vector<int> branch;
-      for (int k = goal; k > 0; k = tree[static_cast<std::size_t>(k)].parent) branch.push_back(k);
-      const std::vector<Pose> poses{root, tree[static_cast<std::size_t>(branch.back())].pose};
-      const TrajectoryProfile profile = flownProfile(context_, params_.motion, request, poses);
-      if (profileLeavesFreeSpace(*tight_, profile, root.position_m, context_.robot.max_speed_mps) ||
-          profileThreatened(context_.obstacles, profile, request.time_s,
-                            context_.collision->halfExtent_m(), params_.threat)) {
-        continue;
-      }
-      kept_branch_.clear();
-      for (auto it = branch.rbegin() + 1; it != branch.rend(); ++it) {
-        kept_branch_.push_back(tree[static_cast<std::size_t>(*it)].pose);
-      }
+    const auto edge =
+        detail::bestSafeFirstEdge(tree, params_.zero_gain, root, [&](const std::vector<Pose>& p) {
+          return safeFlownProfile(context_, *tight_, params_.motion, params_.threat, request, p);
+        });
+    if (edge) {
+      kept_branch_ = edge->kept;
       result.status = PlanningStatus::kTrajectory;
-      result.trajectory.waypoints = poses;
-      result.trajectory.expected_time_s = profile.duration_s();
-      result.trajectory.score = tree[static_cast<std::size_t>(goal)].score;
+      result.trajectory.waypoints = edge->poses;
+      result.trajectory.expected_time_s = edge->profile.duration_s();
+      result.trajectory.score = tree[static_cast<std::size_t>(edge->goal)].score;
       result.stats.emplace_back("stage_local", 1.0);
-      last_path_ = poses;
+      last_path_ = edge->poses;
       tree_ = std::move(tree);
       return result;
     }
@@ -436,10 +404,9 @@ PlanningResult AepPlanner::frontierStage(const PlanningRequest& request,
     points.push_back(goal.position_m);
     std::vector<Pose> poses = travelPoses(request.current, points);
     poses.back().yaw_rad = goal.yaw_rad;
-    const TrajectoryProfile profile = flownProfile(context_, params_.motion, request, poses);
-    if (profileLeavesFreeSpace(*tight_, profile, here, context_.robot.max_speed_mps) ||
-        profileThreatened(context_.obstacles, profile, request.time_s, checker.halfExtent_m(),
-                          params_.threat)) {
+    const auto profile =
+        safeFlownProfile(context_, *tight_, params_.motion, params_.threat, request, poses);
+    if (!profile) {
       rejected.insert(target);
       continue;
     }
@@ -448,7 +415,7 @@ PlanningResult AepPlanner::frontierStage(const PlanningRequest& request,
     cache_[static_cast<std::size_t>(target)].gain = std::min(goal.gain, params_.frontier_gain);
     result.status = PlanningStatus::kTrajectory;
     result.trajectory.waypoints = poses;
-    result.trajectory.expected_time_s = profile.duration_s();
+    result.trajectory.expected_time_s = profile->duration_s();
     result.trajectory.score = o.score;
     result.stats.emplace_back("frontiers", static_cast<double>(frontiers.size()));
     last_path_ = poses;

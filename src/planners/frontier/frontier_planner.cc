@@ -26,11 +26,7 @@ void visit(FrontierParams& p, const detail::ParamFields& f) {
   f.flag("look_around", p.look_around);
   f.real("look_around_spacing_m", p.look_around_spacing_m);
   f.integer("max_candidates", p.max_candidates);
-  f.real("motion.corner_tolerance_m", p.motion.corner_tolerance_m);
-  f.real("threat.horizon_s", p.threat.horizon_s);
-  f.real("threat.step_s", p.threat.step_s);
-  f.real("threat.margin_m", p.threat.margin_m);
-  f.real("threat.vertical_margin_m", p.threat.vertical_margin_m);
+  detail::visitMotionAndThreat(f, p.motion, p.threat);
 }
 
 // True if every voxel the segment from `from` to `to` passes, before `to`'s own, is known free:
@@ -52,18 +48,12 @@ const VoxelIndex kFaces[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 
 
 void FrontierParams::validate(const std::string& prefix) const {
   const std::string f = prefix + ".";
-  if (min_cluster_voxels < 1 || min_cluster_voxels > 100000) {
-    throw ConfigError(f + "min_cluster_voxels",
-                      "must be in [1, 100000], got " + std::to_string(min_cluster_voxels));
-  }
+  detail::requireIntInRange(min_cluster_voxels, 1, 100000, f + "min_cluster_voxels");
   requireInRange(view_distance_m, 0.0, 10.0, f + "view_distance_m");
   requireInRange(visited_radius_m, 0.0, 10.0, f + "visited_radius_m");
   requireInRange(reached_radius_m, 0.0, 10.0, f + "reached_radius_m");
   requireInRange(look_around_spacing_m, 0.0, 100.0, f + "look_around_spacing_m");
-  if (max_candidates < 1 || max_candidates > 1000) {
-    throw ConfigError(f + "max_candidates",
-                      "must be in [1, 1000], got " + std::to_string(max_candidates));
-  }
+  detail::requireIntInRange(max_candidates, 1, 1000, f + "max_candidates");
   motion.validate(f + "motion");
   threat.validate(f + "threat");
 }
@@ -85,9 +75,7 @@ void FrontierPlanner::setup(const PlanningContext& context) {
   context_ = context;
   // The flown motion cuts corners by up to the motion model's tolerance; it is checked with the
   // bare box (the margin-grown one plans the paths), as DEP does.
-  tight_ = std::make_unique<CollisionChecker>(
-      *context.map, context.robot,
-      CollisionParams{0.0, context.collision->params().vertical_extra_m}, context.esdf);
+  tight_ = bareBoxChecker(context);
   ready_ = true;
 }
 
@@ -98,7 +86,6 @@ void FrontierPlanner::clear() {
   dropped_.clear();
   goal_voxels_.clear();
   last_turn_.reset();
-  visited_goals_ = 0;
   last_goal_.reset();
   last_path_.clear();
 }
@@ -197,7 +184,6 @@ PlanningResult FrontierPlanner::plan(const PlanningRequest& request,
     }
     context_.log.debug("frontier: goal reached; " + std::to_string(dropped) +
                        " frontier voxels it had in view are left unresolved and dropped");
-    ++visited_goals_;
     last_goal_.reset();
   }
   for (const std::int64_t k : frontier_list) {
@@ -302,7 +288,6 @@ PlanningResult FrontierPlanner::plan(const PlanningRequest& request,
 
   // 4. The nearest reachable cluster whose path is safe to fly.
   std::set<std::int32_t> rejected;
-  const Vec3 half = checker.halfExtent_m();
   int tried = 0;
   while (tried < params_.max_candidates) {
     const FreeSpaceSearch search(checker, here, [&](const VoxelIndex& v, double) {
@@ -324,11 +309,10 @@ PlanningResult FrontierPlanner::plan(const PlanningRequest& request,
         params_.look_around && (!last_turn_ || (poses.back().position_m - *last_turn_).norm() >=
                                                    params_.look_around_spacing_m);
     if (turn) appendLookAround(poses);
-    const TrajectoryProfile profile = flownProfile(context_, params_.motion, request, poses);
-    const bool leaves =
-        profileLeavesFreeSpace(*tight_, profile, here, context_.robot.max_speed_mps);
-    if (leaves ||
-        profileThreatened(context_.obstacles, profile, request.time_s, half, params_.threat)) {
+    bool leaves = false;
+    const auto profile = safeFlownProfile(context_, *tight_, params_.motion, params_.threat,
+                                          request, poses, &leaves);
+    if (!profile) {
       context_.log.debug("frontier: path to cluster " + std::to_string(id) + " (" +
                          std::to_string(points.size()) + " points, " +
                          std::to_string(search.distance_m(goal)) + " m) " +
@@ -339,7 +323,7 @@ PlanningResult FrontierPlanner::plan(const PlanningRequest& request,
     }
     result.status = PlanningStatus::kTrajectory;
     result.trajectory.waypoints = poses;
-    result.trajectory.expected_time_s = profile.duration_s();
+    result.trajectory.expected_time_s = profile->duration_s();
     result.trajectory.score = clusters_[static_cast<std::size_t>(id)].voxels;
     context_.log.debug(
         "frontier: goal (" + std::to_string(poses.back().position_m.x()) + ", " +

@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "../param_fields.h"
+#include "../receding_horizon.h"
 #include "dep/core/config_error.h"
 #include "dep/map/occupancy_map.h"
 #include "dep/planners/motion_checks.h"
@@ -24,18 +25,7 @@ void visit(RhNbvParams& p, const detail::ParamFields& f) {
   f.real("overshoot_m", p.overshoot_m);
   f.integer("yaw_bins", p.yaw_bins);
   f.integer("max_failed_samples_per_node", p.max_failed_samples_per_node);
-  f.real("motion.corner_tolerance_m", p.motion.corner_tolerance_m);
-  f.real("threat.horizon_s", p.threat.horizon_s);
-  f.real("threat.step_s", p.threat.step_s);
-  f.real("threat.margin_m", p.threat.margin_m);
-  f.real("threat.vertical_margin_m", p.threat.vertical_margin_m);
-}
-
-void requireIntInRange(int v, int lo, int hi, const std::string& field) {
-  if (v < lo || v > hi) {
-    throw ConfigError(field, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                                 "], got " + std::to_string(v));
-  }
+  detail::visitMotionAndThreat(f, p.motion, p.threat);
 }
 
 }  // namespace
@@ -43,8 +33,8 @@ void requireIntInRange(int v, int lo, int hi, const std::string& field) {
 void RhNbvParams::validate(const std::string& prefix) const {
   const std::string f = prefix + ".";
   requireInRange(extension_range_m, 0.05, 20.0, f + "extension_range_m");
-  requireIntInRange(initial_iterations, 1, 100000, f + "initial_iterations");
-  requireIntInRange(cutoff_iterations, 1, 1000000, f + "cutoff_iterations");
+  detail::requireIntInRange(initial_iterations, 1, 100000, f + "initial_iterations");
+  detail::requireIntInRange(cutoff_iterations, 1, 1000000, f + "cutoff_iterations");
   if (cutoff_iterations < initial_iterations) {
     throw ConfigError(f + "cutoff_iterations", "must be at least initial_iterations (" +
                                                    std::to_string(initial_iterations) + ")");
@@ -53,8 +43,9 @@ void RhNbvParams::validate(const std::string& prefix) const {
   requireInRange(gain_range_m, 0.05, 20.0, f + "gain_range_m");
   requireFinite(zero_gain, f + "zero_gain");
   requireInRange(overshoot_m, 0.0, 10.0, f + "overshoot_m");
-  requireIntInRange(yaw_bins, 1, 360, f + "yaw_bins");
-  requireIntInRange(max_failed_samples_per_node, 1, 100000000, f + "max_failed_samples_per_node");
+  detail::requireIntInRange(yaw_bins, 1, 360, f + "yaw_bins");
+  detail::requireIntInRange(max_failed_samples_per_node, 1, 100000000,
+                            f + "max_failed_samples_per_node");
   motion.validate(f + "motion");
   threat.validate(f + "threat");
 }
@@ -75,15 +66,8 @@ void RhNbvPlanner::setup(const PlanningContext& context) {
   }
   clear();
   context_ = context;
-  GainParams g;
-  g.yaw_bins = params_.yaw_bins;
-  g.range_m = std::min(params_.gain_range_m, context.sensor.range_m);
-  g.weight_normal = g.weight_frontier = g.weight_surface = 1.0;
-  g.fov_model = GainFovModel::kPinhole;
-  gain_ = std::make_unique<GainEvaluator>(*context.map, context.sensor, g);
-  tight_ = std::make_unique<CollisionChecker>(
-      *context.map, context.robot,
-      CollisionParams{0.0, context.collision->params().vertical_extra_m}, context.esdf);
+  gain_ = unknownVolumeGain(context, params_.gain_range_m, params_.yaw_bins);
+  tight_ = bareBoxChecker(context);
   ready_ = true;
 }
 
@@ -198,10 +182,9 @@ PlanningResult RhNbvPlanner::plan(const PlanningRequest& request,
       const Vec3 back = previous_roots_.back();
       previous_roots_.pop_back();
       const std::vector<Pose> poses = travelPoses(root, {root.position_m, back});
-      const TrajectoryProfile profile = flownProfile(context_, params_.motion, request, poses);
-      if (profileLeavesFreeSpace(*tight_, profile, root.position_m, context_.robot.max_speed_mps) ||
-          profileThreatened(context_.obstacles, profile, request.time_s,
-                            context_.collision->halfExtent_m(), params_.threat)) {
+      const auto profile =
+          safeFlownProfile(context_, *tight_, params_.motion, params_.threat, request, poses);
+      if (!profile) {
         result.status = PlanningStatus::kNoSafePath;
         result.message = "rhnbv: the way back to the previous root is not safe";
         return result;
@@ -210,7 +193,7 @@ PlanningResult RhNbvPlanner::plan(const PlanningRequest& request,
       last_path_ = poses;
       result.status = PlanningStatus::kTrajectory;
       result.trajectory.waypoints = poses;
-      result.trajectory.expected_time_s = profile.duration_s();
+      result.trajectory.expected_time_s = profile->duration_s();
       result.message = "rhnbv: back to the previous root";
       return result;
     }
@@ -244,35 +227,19 @@ PlanningResult RhNbvPlanner::plan(const PlanningRequest& request,
   }
 
   // Nodes with gain, best first; each offers the first edge of its branch.
-  std::vector<int> order;
-  for (int i = 1; i < static_cast<int>(tree.size()); ++i) {
-    if (tree[static_cast<std::size_t>(i)].score > params_.zero_gain) order.push_back(i);
-  }
-  std::stable_sort(order.begin(), order.end(), [&](int a, int c) {
-    return tree[static_cast<std::size_t>(a)].score > tree[static_cast<std::size_t>(c)].score;
-  });
-  const Vec3 half_checked = context_.collision->halfExtent_m();
-  for (const int goal : order) {
-    std::vector<int> branch;  // goal back to the root's child
-    for (int k = goal; k > 0; k = tree[static_cast<std::size_t>(k)].parent) branch.push_back(k);
-    const Node& first = tree[static_cast<std::size_t>(branch.back())];
-    const std::vector<Pose> poses{root, first.pose};
-    const TrajectoryProfile profile = flownProfile(context_, params_.motion, request, poses);
-    if (profileLeavesFreeSpace(*tight_, profile, root.position_m, context_.robot.max_speed_mps) ||
-        profileThreatened(context_.obstacles, profile, request.time_s, half_checked,
-                          params_.threat)) {
-      continue;
-    }
-    kept_branch_.clear();
-    for (auto it = branch.rbegin() + 1; it != branch.rend(); ++it) {
-      kept_branch_.push_back(tree[static_cast<std::size_t>(*it)].pose);
-    }
+  const auto edge =
+      detail::bestSafeFirstEdge(tree, params_.zero_gain, root, [&](const std::vector<Pose>& p) {
+        return safeFlownProfile(context_, *tight_, params_.motion, params_.threat, request, p);
+      });
+  if (edge) {
+    kept_branch_ = edge->kept;
+    const double score = tree[static_cast<std::size_t>(edge->goal)].score;
     result.status = PlanningStatus::kTrajectory;
-    result.trajectory.waypoints = poses;
-    result.trajectory.expected_time_s = profile.duration_s();
-    result.trajectory.score = tree[static_cast<std::size_t>(goal)].score;
-    result.stats.emplace_back("best_score_m3", tree[static_cast<std::size_t>(goal)].score);
-    last_path_ = poses;
+    result.trajectory.waypoints = edge->poses;
+    result.trajectory.expected_time_s = edge->profile.duration_s();
+    result.trajectory.score = score;
+    result.stats.emplace_back("best_score_m3", score);
+    last_path_ = edge->poses;
     tree_ = std::move(tree);
     return result;
   }

@@ -95,7 +95,6 @@ class FrontierPlanner : public ExplorationPlanner {
   std::vector<Cluster> clusters_;          // of the last plan()
   std::vector<std::uint8_t> dropped_;      // per voxel: a frontier a look-around left unresolved
   std::vector<std::int64_t> goal_voxels_;  // the frontier voxels the current goal is for
-  int visited_goals_ = 0;
   std::optional<Vec3> last_goal_;
   std::optional<Vec3> last_turn_;  // where the last full turn was
   std::vector<Pose> last_path_;
