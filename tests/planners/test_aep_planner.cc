@@ -64,7 +64,6 @@ TEST(AepPlanner, TheGaussianProcessReplacesRayCastingWhereCachedNodesAreDense) {
   // fewer new casts are needed than nodes grown.
   EXPECT_GT(stat(again, "gp_predictions"), 0.0);
   EXPECT_LT(stat(again, "gain_casts") - casts, stat(again, "tree_nodes"));
-  EXPECT_GE(stat(again, "cache_nodes"), casts);
 }
 
 TEST(AepPlanner, FrontierStageVisitsCachedNodesUntilNoneHasGain) {

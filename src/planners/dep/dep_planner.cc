@@ -13,6 +13,7 @@
 #include "dep/map/esdf.h"
 #include "dep/map/occupancy_map.h"
 #include "dep/map/reachable_census.h"
+#include "dep/planners/motion_checks.h"
 #include "dep/planning/collision_checker.h"
 #include "dep/planning/obstacle_predictor.h"
 
@@ -58,9 +59,7 @@ void DepPlanner::setup(const PlanningContext& context) {
   context_ = context;
   gain_ = std::make_unique<GainEvaluator>(*context.map, context.sensor, params_.gain);
   // The tight box drops the safety margin (a narrow door) but keeps the vertical extra.
-  tight_ = std::make_unique<CollisionChecker>(
-      *context.map, context.robot,
-      CollisionParams{0.0, context.collision->params().vertical_extra_m}, context.esdf);
+  tight_ = bareBoxChecker(context);
   // Goals: the bare box sideways (a goal in a passage only the bare box fits is fine), the
   // margin plus goal_vertical_extra_m above and below.
   const CollisionParams& cp = context.collision->params();
