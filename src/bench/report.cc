@@ -375,13 +375,17 @@ std::string reportMarkdown(const BenchRows& found, const std::vector<fs::path>& 
 
   md << "## Table V: exploration\n\n";
   for (const auto& [scenario, planners] : groups) {
+    const auto t95 = [](const BenchRow& r) { return r.time_to_coverage_s.at("0.95"); };
+    // The ratios compare times to 95 % coverage, the level the Oracle covers: mean over the runs
+    // that reached it, "(k/n)" when some did not. 0 when no oracle run reached it.
     const Group* oracle = findPlanner(planners, "oracle");
-    // 0 when there is no oracle run (GCC cannot see through an optional here).
     double t_oracle = 0.0;
     if (oracle != nullptr) {
-      t_oracle = meanOf(collect(*oracle, [](const BenchRow& r) {
-                   return r.timeOrDuration_s();
-                 })).value_or(0.0);
+      std::vector<double> reached;
+      for (const auto& t : collectOpt(*oracle, t95)) {
+        if (t) reached.push_back(*t);
+      }
+      t_oracle = meanOf(reached).value_or(0.0);
     }
     std::optional<double> t_min;
     for (const auto& [p, g] : planners) {
@@ -397,7 +401,7 @@ std::string reportMarkdown(const BenchRows& found, const std::vector<fs::path>& 
     }
     md << "| planner | runs | complete | exploration time [s] | path length [m] | compute time "
           "[s] | compute / time | time to 90 % [s] | time to 95 % [s] | final coverage | mean "
-          "speed [m/s] | T / T_oracle | T / T_min |\n";
+          "speed [m/s] | T95 / T95_oracle | T95 / T_min |\n";
     md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& [planner, g] : planners) {
       int complete = 0;
@@ -407,8 +411,21 @@ std::string reportMarkdown(const BenchRows& found, const std::vector<fs::path>& 
         return r.timeOrDuration_s() > 0 ? r.compute_time_s / r.timeOrDuration_s() : 0.0;
       });
       const auto mean_fraction = meanOf(fractions);
+      std::vector<double> reached;
+      const auto t95s = collectOpt(g, t95);
+      for (const auto& t : t95s) {
+        if (t) reached.push_back(*t);
+      }
+      const std::string partial =
+          reached.size() == t95s.size()
+              ? ""
+              : " (" + std::to_string(reached.size()) + "/" + std::to_string(t95s.size()) + ")";
       std::string ratio = "-";
-      if (t_oracle > 0) ratio = fmt(*meanOf(times) / t_oracle, 2);
+      if (t_oracle > 0 && !reached.empty()) ratio = fmt(*meanOf(reached) / t_oracle, 2) + partial;
+      std::string ratio_min = "-";
+      if (t_min && *t_min > 0 && !reached.empty()) {
+        ratio_min = fmt(*meanOf(reached) / *t_min, 2) + partial;
+      }
       md << "| " << planner << " | " << g.size() << " | " << complete << " | "
          << fmtMeanStd(times, 1) << " | "
          << fmtMeanStd(collect(g, [](const BenchRow& r) { return r.path_length_m; }), 1) << " | "
@@ -421,8 +438,7 @@ std::string reportMarkdown(const BenchRows& found, const std::vector<fs::path>& 
                 collectOpt(g, [](const BenchRow& r) { return r.time_to_coverage_s.at("0.95"); }), 1)
          << " | " << fmtMeanStd(collect(g, [](const BenchRow& r) { return r.coverage_final; }), 3)
          << " | " << fmtMeanStd(collect(g, [](const BenchRow& r) { return r.mean_speed_mps; }), 3)
-         << " | " << ratio << " | "
-         << (t_min && *t_min > 0 ? fmt(*meanOf(times) / *t_min, 2) : std::string("-")) << " |\n";
+         << " | " << ratio << " | " << ratio_min << " |\n";
     }
     md << "\n";
   }

@@ -5,6 +5,7 @@
 #include "dep/planners/aep/aep_planner.h"
 #include "dep/planners/dep/dep_planner.h"
 #include "dep/planners/frontier/frontier_planner.h"
+#include "dep/planners/oracle/oracle_planner.h"
 #include "dep/planners/rhnbv/rhnbv_planner.h"
 
 namespace dep {
@@ -27,6 +28,12 @@ void registerBuiltinPlanners(PlannerRegistry& registry) {
                "cluster by path length, look around, repeat",
                [](const ParamSet& params) -> std::unique_ptr<ExplorationPlanner> {
                  return std::make_unique<FrontierPlanner>(FrontierParams::fromParams(params));
+               });
+  registry.add("oracle",
+               "Known-map reference bound (not a peer; reads the ground truth): greedy viewpoint "
+               "cover of the observable set, nearest-neighbour + 2-opt/Or-opt tour, flown",
+               [](const ParamSet& params) -> std::unique_ptr<ExplorationPlanner> {
+                 return std::make_unique<OraclePlanner>(OracleParams::fromParams(params));
                });
   registry.add("rhnbv",
                "Receding Horizon Next-Best-View (Bircher et al., ICRA 2016): random tree, "

@@ -275,10 +275,15 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
   context.bounds = scenario.bounds;
   context.robot = scenario.robot;
   context.sensor = camera.params();
-  planner->setup(context);
-  const PlannerSpecs specs = planner->specs();
-
   CoverageTracker coverage(sim.groundTruth().observableSet(scenario.start.position_m));
+  const PlannerSpecs specs = planner->specs();
+  // Only a planner that declares it sees the truth (the Oracle, a reference bound).
+  if (specs.reads_ground_truth) {
+    context.truth_grid = &sim.groundTruth().grid();
+    context.truth_observable = &coverage.observable();
+  }
+  planner->setup(context);
+
   rec.observable_voxels = coverage.size();
   rec.observable_area_m2 = observableArea_m2(coverage.observable());
   rec.t_min_s = lowerBoundTime_s(rec.observable_area_m2, sim.camera().model().range_m(),

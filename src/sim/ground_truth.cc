@@ -146,6 +146,7 @@ ObservableSet GroundTruth::observableSet(const Vec3& start_m) const {
   }
 
   ObservableSet out;
+  out.start_m = start_m;
   out.lattice = lattice;
   out.range = range;
   out.member.assign(n, 0);

@@ -212,10 +212,12 @@ TEST(BenchReport, MergesShardsAndComputesTheTables) {
   EXPECT_EQ(found.rows[0].replan_ms, (std::vector<double>{1.0, 3.0}));
 
   const std::string md = dep::reportMarkdown(found, {a, b}, {}, "no plots here");
-  // dep: times 100, 140 -> 120 ± 28.3; T / T_oracle = 120 / 50.
+  // dep: times 100, 140 -> 120 ± 28.3; times to 95 % 80, 90: T95 / T95_oracle = 85 / 40 and
+  // T95 / T_min = 85 / 40.
   EXPECT_NE(md.find("| dep | 2 | 2 | 120.0 ± 28.3 | 32.0 ± 2.8 |"), std::string::npos) << md;
-  // ... and T / T_min = 120 / 40.
-  EXPECT_NE(md.find("| 2.40 | 3.00 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 2.12 | 2.12 |"), std::string::npos) << md;
+  // frontier's ratios count the one run that reached 95 %, and say so.
+  EXPECT_NE(md.find("| 3.75 (1/2) | 3.75 (1/2) |"), std::string::npos) << md;
   EXPECT_NE(md.find("T_min = 40.0 s"), std::string::npos) << md;
   // frontier reached 95 % in one run of two.
   EXPECT_NE(md.find("150.0 ± 0.0 (1/2)"), std::string::npos) << md;

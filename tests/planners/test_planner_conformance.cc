@@ -1,7 +1,8 @@
 // Conformance suite every built-in planner passes (DEP now, the baselines as they arrive):
 // typed statuses, trajectories that start at the robot and fly only known-free space, stable
 // behaviour after clear() + setup(), determinism, prompt return when told to stop, and
-// ConfigError for unknown parameters.
+// ConfigError for unknown parameters. The Oracle is not in it: it flies the true free space, not
+// the known one, and needs a ground-truth view; test_oracle_planner.cc covers it.
 
 #include <gtest/gtest.h>
 

@@ -23,6 +23,8 @@ class Esdf;
 class CollisionChecker;
 class ObstaclePredictor;
 struct MapUpdate;
+struct TruthGrid;
+struct ObservableSet;
 
 /// A trajectory: waypoints with yaw, flown in order by the vehicle (which translates and yaws at
 /// the same time). The first waypoint is the start (the current pose).
@@ -63,8 +65,8 @@ class TerminationCondition {
 };
 
 /// What a planner may look at: non-owning views, valid from setup() until clear() or destruction.
-/// Everything here comes from the sensor and odometry (the Oracle additionally reads ground truth
-/// through its own constructor, and declares it in specs()).
+/// Everything here comes from the sensor and odometry, except the two ground-truth views, which
+/// the session fills only for a planner whose specs() declare reads_ground_truth (the Oracle).
 struct PlanningContext {
   const OccupancyMap* map = nullptr;
   const Esdf* esdf = nullptr;  ///< may be null if the planner does not use it
@@ -76,6 +78,8 @@ struct PlanningContext {
   Aabb bounds;  ///< exploration bounds
   RobotParams robot;
   CameraParams sensor;
+  const TruthGrid* truth_grid = nullptr;            ///< static occupancy (ground truth) or null
+  const ObservableSet* truth_observable = nullptr;  ///< the observable set (ground truth) or null
 };
 
 /// Why and from where to plan.

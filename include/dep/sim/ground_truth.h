@@ -34,6 +34,7 @@ struct ObservableSet {
   std::vector<VoxelIndex> voxels;    ///< the members, in increasing linear order
   std::int64_t free_count = 0;       ///< members that are free
   std::int64_t occupied_count = 0;   ///< members that are occupied
+  Vec3 start_m = Vec3::Zero();       ///< the start position O was computed for
 };
 
 /// Computes and holds the ground truth for one scenario. Holds a reference to `scene`, which must
