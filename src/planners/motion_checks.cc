@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "dep/geometry/dda.h"
+#include "dep/map/occupancy_map.h"
 #include "dep/planning/collision_checker.h"
 
 namespace dep {
@@ -43,11 +45,29 @@ TrajectoryProfile flownProfile(const PlanningContext& context, const MotionModel
 bool profileLeavesFreeSpace(const CollisionChecker& checker, const TrajectoryProfile& profile,
                             const Vec3& start, double max_speed_mps) {
   const bool start_free = checker.isFree(start);
+  const OccupancyMap& map = checker.map();
+  const VoxelLattice& lattice = map.lattice();
+  // The robot's own surroundings, the box at the start grown by a voxel: the camera never sees
+  // straight above or below it, and the robot being there proves that space free, so unknown
+  // voxels there count as free (occupied ones do not).
+  const Vec3 reach = checker.halfExtent_m() + Vec3::Constant(lattice.resolution());
+  const VoxelIndex lo = lattice.indexOf(start - reach);
+  const VoxelIndex hi = lattice.indexOf(start + reach);
+  const auto trusted = [&](const VoxelIndex& v) {
+    return (v.array() >= lo.array()).all() && (v.array() <= hi.array()).all();
+  };
   const double dt = 0.05 / max_speed_mps;
+  std::vector<VoxelIndex> footprint;
   for (double t = 0.0; t <= profile.duration_s() + dt; t += dt) {
     const Vec3 p = profile.sample(t).position_m;
     if (!start_free && (p - start).norm() < 0.3) continue;
-    if (!checker.isFree(p)) return true;
+    if (checker.isFree(p)) continue;
+    if (!map.bounds().contains(p)) return true;
+    checker.footprintVoxels(p, footprint);
+    for (const VoxelIndex& v : footprint) {
+      const VoxelState st = map.state(v);
+      if (st == VoxelState::kOccupied || (st == VoxelState::kUnknown && !trusted(v))) return true;
+    }
   }
   return false;
 }
@@ -90,6 +110,28 @@ std::unique_ptr<GainEvaluator> unknownVolumeGain(const PlanningContext& context,
   g.weight_normal = g.weight_frontier = g.weight_surface = 1.0;
   g.fov_model = GainFovModel::kPinhole;
   return std::make_unique<GainEvaluator>(*context.map, context.sensor, g);
+}
+
+double startTrust_m(const CollisionChecker& checker) {
+  return std::max(checker.halfExtent_m().x(), checker.halfExtent_m().y()) +
+         checker.map().resolution();
+}
+
+bool startSegmentFree(const CollisionChecker& checker, const Vec3& robot_m, const Vec3& node_m,
+                      double trust_m) {
+  if (checker.segmentFree(robot_m, node_m)) return true;
+  const double kTrust = trust_m;
+  const double len = (node_m - robot_m).norm();
+  const Vec3 mid = len > kTrust ? Vec3(robot_m + (node_m - robot_m) * (kTrust / len)) : node_m;
+  if (len > kTrust && !checker.segmentFree(mid, node_m)) return false;
+  if (!checker.isFree(node_m)) return false;
+  const OccupancyMap& map = checker.map();
+  bool clear = true;
+  traverseSegment(map.lattice(), robot_m, mid, [&](const VoxelIndex& v) {
+    clear = map.state(v) != VoxelState::kOccupied;
+    return clear;
+  });
+  return clear;
 }
 
 double polylineLength_m(const std::vector<Vec3>& points) {

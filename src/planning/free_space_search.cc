@@ -1,9 +1,11 @@
 #include "dep/planning/free_space_search.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <queue>
 
+#include "dep/geometry/dda.h"
 #include "dep/map/occupancy_map.h"
 #include "dep/planning/collision_checker.h"
 
@@ -43,18 +45,35 @@ FreeSpaceSearch::FreeSpaceSearch(const CollisionChecker& checker, const Vec3& st
     dist_[static_cast<std::size_t>(k)] = static_cast<float>((lattice.center(s) - start).norm());
     open.push({dist_[static_cast<std::size_t>(k)], k});
   } else {
-    // The robot stands where its checked box does not fit (closer to a surface than the margin):
-    // begin at the free voxels next to it.
-    for (int dz = -1; dz <= 1; ++dz) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          const VoxelIndex v = s + VoxelIndex(dx, dy, dz);
-          if (!range_.contains(v)) continue;
-          const std::int64_t k = range_.linear(v);
-          if (!fitsAt(k)) continue;
-          dist_[static_cast<std::size_t>(k)] =
-              static_cast<float>((lattice.center(v) - start).norm());
-          open.push({dist_[static_cast<std::size_t>(k)], k});
+    // The robot stands where its checked box does not fit: closer to a surface than the margin,
+    // or with voxels in its box the camera has never seen (straight above or below it, out of
+    // the vertical field of view; the robot being there proves them free). Begin at the voxels
+    // next to it where the box fits, or, if there are none, at those two voxels away whose
+    // centre line from the robot crosses no occupied voxel.
+    for (int ring = 1; ring <= 2 && open.empty(); ++ring) {
+      for (int dz = -ring; dz <= ring; ++dz) {
+        for (int dy = -ring; dy <= ring; ++dy) {
+          for (int dx = -ring; dx <= ring; ++dx) {
+            if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) != ring) continue;
+            // Two voxels up or down would put the box in the unseen space over or under the
+            // robot; the second ring is horizontal.
+            if (std::abs(dz) > 1) continue;
+            const VoxelIndex v = s + VoxelIndex(dx, dy, dz);
+            if (!range_.contains(v)) continue;
+            const std::int64_t k = range_.linear(v);
+            if (!fitsAt(k)) continue;
+            const Vec3 c = lattice.center(v);
+            if (ring > 1) {
+              bool clear = true;
+              traverseSegment(lattice, start, c, [&](const VoxelIndex& w) {
+                clear = map_.state(w) != VoxelState::kOccupied;
+                return clear;
+              });
+              if (!clear) continue;
+            }
+            dist_[static_cast<std::size_t>(k)] = static_cast<float>((c - start).norm());
+            open.push({dist_[static_cast<std::size_t>(k)], k});
+          }
         }
       }
     }

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -162,6 +163,38 @@ TEST(FreeSpaceSearch, AStartTooCloseToASurfaceBeginsAtTheFreeVoxelsNextToIt) {
   // Nothing is free in an unknown map.
   Box unknown(VoxelState::kUnknown);
   EXPECT_EQ(FreeSpaceSearch(unknown.checker, start).settledCount(), 0u);
+}
+
+// The camera never sees straight above or below a hovering robot: with a 0.1 m margin the box's
+// top and bottom voxel layers over the start stay unknown, so neither the start nor any voxel
+// next to it fits. The search begins two voxels away, horizontally.
+TEST(FreeSpaceSearch, AStartOverAnUnseenColumnBeginsTwoVoxelsAwayHorizontally) {
+  Box b;
+  const CollisionChecker margin(b.map, RobotParams{}, CollisionParams{0.1, 0.0});
+  const Vec3 start(2.1, 1.5, 1.0);
+  const VoxelLattice& lat = b.map.lattice();
+  for (const double z : {0.7, 1.3}) {
+    for (const double y : {1.4, 1.6})
+      (void)b.map.setState(lat.indexOf(Vec3(2.1, y, z)), VoxelState::kUnknown);
+  }
+  ASSERT_FALSE(margin.isFree(start));
+  const FreeSpaceSearch search(margin, start);
+  EXPECT_GT(search.settledCount(), 100u);
+  EXPECT_TRUE(search.reached(lat.indexOf(Vec3(2.9, 1.5, 1.0))));
+  // Every source is two voxels away horizontally, at most one up or down.
+  const VoxelIndex s = lat.indexOf(start);
+  for (int dz = -2; dz <= 2; ++dz) {
+    for (int dy = -2; dy <= 2; ++dy) {
+      for (int dx = -2; dx <= 2; ++dx) {
+        const VoxelIndex v = s + VoxelIndex(dx, dy, dz);
+        if (!search.reached(v) || search.distance_m(v) > (lat.center(v) - start).norm() + 1e-6) {
+          continue;
+        }
+        EXPECT_EQ(std::max(std::abs(dx), std::abs(dy)), 2) << dx << " " << dy << " " << dz;
+        EXPECT_LE(std::abs(dz), 1);
+      }
+    }
+  }
 }
 
 TEST(FreeSpaceSearch, ShortcutsKeepBothEndsAndStayFree) {

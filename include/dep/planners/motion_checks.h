@@ -34,8 +34,10 @@ void appendLookAround(std::vector<Pose>& poses);
                                              const std::vector<Pose>& poses);
 
 /// True if the profile's box leaves the checker's free space anywhere (sampled every 5 cm of
-/// travel at full speed). Within 0.3 m of `start` it is not checked when the box does not fit at
-/// the start itself (the robot may stand closer to a surface than the checked box allows).
+/// travel at full speed). Unknown voxels within a voxel of the box at `start` count as free (the
+/// camera never sees straight above or below the robot, whose presence proves that space free).
+/// Within 0.3 m of `start` nothing is checked when the box does not fit at the start itself (the
+/// robot may stand closer to a surface than the checked box allows).
 [[nodiscard]] bool profileLeavesFreeSpace(const CollisionChecker& checker,
                                           const TrajectoryProfile& profile, const Vec3& start,
                                           double max_speed_mps);
@@ -62,6 +64,20 @@ void appendLookAround(std::vector<Pose>& poses);
 /// within `range_m` (capped at the camera's range) in `yaw_bins` bins: RH-NBV's and AEP's gain.
 [[nodiscard]] std::unique_ptr<GainEvaluator> unknownVolumeGain(const PlanningContext& context,
                                                                double range_m, int yaw_bins);
+
+/// True if the robot at `robot_m` may fly straight to `node_m` for `checker`: the segment is free,
+/// or, when the robot's own checked box holds voxels the camera has never seen (straight above or
+/// below it, out of the vertical field of view), no voxel on the first `trust_m` of the centre
+/// line is occupied (the robot being there proves its surroundings free), the box is free along
+/// the rest and fits at `node_m`. DEP's roadmap uses it for its start connections with 0.3 m; the
+/// baselines' trees for edges leaving the robot with startTrust_m().
+[[nodiscard]] bool startSegmentFree(const CollisionChecker& checker, const Vec3& robot_m,
+                                    const Vec3& node_m, double trust_m);
+
+/// How far from the robot its checked box can still overlap the unseen column of voxels over and
+/// under it: the box's larger horizontal half extent plus a voxel [m] (0.5 m for the default box
+/// with the 0.1 m margin).
+[[nodiscard]] double startTrust_m(const CollisionChecker& checker);
 
 /// Total length of a polyline [m].
 [[nodiscard]] double polylineLength_m(const std::vector<Vec3>& points);

@@ -28,8 +28,11 @@ class FreeSpaceSearch {
   /// Runs Dijkstra from `start` (world [m]) over voxels whose centre is free for `checker`'s box,
   /// each step (to one of the 26 neighbours) taken only if the box sweeps free space, until
   /// `stop_at` returns true or `max_distance_m` is reached. The start itself need not be free:
-  /// the robot may stand closer to a surface than the checked box allows; the search then begins
-  /// at the free voxels within one voxel of it that a straight segment from the start reaches.
+  /// the robot may stand closer to a surface than the checked box allows, or have voxels in its
+  /// box the camera has never seen (straight above or below it); the search then begins at the
+  /// voxels next to it where the box fits, or, if there are none, at those two voxels away
+  /// horizontally (at most one up or down) whose centre line from the start crosses no occupied
+  /// voxel.
   /// O(V log V) in the voxels visited.
   FreeSpaceSearch(const CollisionChecker& checker, const Vec3& start, const StopAt& stop_at = {},
                   double max_distance_m = 1e9);

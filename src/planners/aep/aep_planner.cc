@@ -255,8 +255,10 @@ PlanningResult AepPlanner::plan(const PlanningRequest& request, const Terminatio
   // The kept branch, as a chain from the root, gains cast again.
   int chain = 0;
   for (const Pose& p : kept_branch_) {
-    if (!context_.collision->segmentFree(tree[static_cast<std::size_t>(chain)].pose.position_m,
-                                         p.position_m)) {
+    const Vec3& from = tree[static_cast<std::size_t>(chain)].pose.position_m;
+    if (chain == 0 ? !startSegmentFree(*context_.collision, from, p.position_m,
+                                       startTrust_m(*context_.collision))
+                   : !context_.collision->segmentFree(from, p.position_m)) {
       break;
     }
     addNode(p.position_m, chain);
@@ -299,7 +301,13 @@ PlanningResult AepPlanner::plan(const PlanningRequest& request, const Terminatio
       if (d.norm() > params_.extension_range_m) d *= params_.extension_range_m / d.norm();
       const Vec3 p = from + d;
       if (!bounds.contains(p) || map.state(p) == VoxelState::kUnknown) continue;
-      if (!context_.collision->segmentFree(from, p)) continue;
+      // From the robot itself, the shared start rule (the camera never sees straight above or
+      // below it).
+      if (parent == 0
+              ? !startSegmentFree(*context_.collision, from, p, startTrust_m(*context_.collision))
+              : !context_.collision->segmentFree(from, p)) {
+        continue;
+      }
       addNode(p, parent);
       added = true;
     }

@@ -442,23 +442,8 @@ bool DepPlanner::edgeUsable(NodeId from, NodeId to, bool tight) {
 }
 
 bool DepPlanner::startSegmentFree(const Vec3& robot_m, const Vec3& node_m, bool tight) const {
-  const CollisionChecker& checker = tight ? *tight_ : *context_.collision;
-  if (checker.segmentFree(robot_m, node_m)) return true;
-  // The robot's own footprint may include voxels the camera has never seen (straight above or
-  // below it); the robot being there proves them free. Trust the first kTrust metres (its own
-  // surroundings) if no voxel on that part of the centre line is occupied, and require the
-  // box to be free along the rest.
-  constexpr double kTrust = 0.3;
-  const double len = (node_m - robot_m).norm();
-  const Vec3 mid = len > kTrust ? Vec3(robot_m + (node_m - robot_m) * (kTrust / len)) : node_m;
-  if (len > kTrust && !checker.segmentFree(mid, node_m)) return false;
-  if (!checker.isFree(node_m)) return false;
-  bool clear = true;
-  traverseSegment(context_.map->lattice(), robot_m, mid, [&](const VoxelIndex& v) {
-    clear = context_.map->state(v) != VoxelState::kOccupied;
-    return clear;
-  });
-  return clear;
+  // 0.3 m: DEP's start rule as measured in its sweeps (docs/planning.md).
+  return dep::startSegmentFree(tight ? *tight_ : *context_.collision, robot_m, node_m, 0.3);
 }
 
 std::vector<SearchSource> DepPlanner::sources(const Vec3& robot_m, double now_s, bool tight,

@@ -106,8 +106,12 @@ bool RhNbvPlanner::addNode(const Vec3& target, double yaw, std::vector<Node>& tr
   if (d < 1e-6) return false;
   dir /= d;
   const Vec3 p = parent.pose.position_m + dir * std::min(d, params_.extension_range_m);
-  // The edge, extended by the overshoot, must be known free for the robot box.
-  if (!context_.collision->segmentFree(parent.pose.position_m, p + dir * params_.overshoot_m)) {
+  // The edge, extended by the overshoot, must be known free for the robot box (from the robot
+  // itself, with the shared start rule: the camera never sees straight above or below it).
+  const Vec3 end = p + dir * params_.overshoot_m;
+  if (near->id == 0 ? !startSegmentFree(*context_.collision, parent.pose.position_m, end,
+                                        startTrust_m(*context_.collision))
+                    : !context_.collision->segmentFree(parent.pose.position_m, end)) {
     return false;
   }
   Node n;
