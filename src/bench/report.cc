@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <set>
@@ -164,8 +165,15 @@ std::optional<double> meanT95(const Group& g) {
   std::vector<double> v;
   for (const BenchRow* r : g) {
     const auto it = r->time_to_coverage_s.find("0.95");
-    // A run that never reached 95 % counts at the time it ran: the mean is then a lower bound.
-    v.push_back(it != r->time_to_coverage_s.end() && it->second ? *it->second : r->duration_s);
+    if (it != r->time_to_coverage_s.end() && it->second) {
+      v.push_back(*it->second);
+    } else if (r->status == "time_limit") {
+      // Cut off by the cap before 95 %: it counts at the time it ran, a lower bound.
+      v.push_back(r->duration_s);
+    } else {
+      // Ended by itself (complete, stuck) below 95 %: it never gets there.
+      v.push_back(std::numeric_limits<double>::infinity());
+    }
   }
   return meanOf(v);
 }
@@ -504,8 +512,9 @@ std::string reportMarkdown(const BenchRows& found, const std::vector<fs::path>& 
   md << "\n";
 
   md << "## DEP against the others: time to 95 % coverage\n\n";
-  md << "Mean time to 95 % coverage; a run that never reached it counts with the time it ran, so "
-        "such a mean is a lower bound.\n\n";
+  md << "Mean time to 95 % coverage. A run the time cap cut off before 95 % counts with the time "
+        "it ran (the mean is then a lower bound); a run that ended by itself below 95 % never "
+        "gets there (\"never\").\n\n";
   md << "| scenario | dep [s] | best other | its time [s] | DEP ahead | dynamic collisions dep / "
         "fewest other |\n|---|---|---|---|---|---|\n";
   for (const auto& [scenario, planners] : groups) {
@@ -528,10 +537,17 @@ std::string reportMarkdown(const BenchRows& found, const std::vector<fs::path>& 
       for (const BenchRow* r : g) dyn += r->dynamic_collisions;
       if (!fewest || dyn < *fewest) fewest = dyn;
     }
-    md << "| " << scenario << " | " << (t_dep ? fmt(*t_dep, 1) : "-") << " | " << best << " | "
-       << (t_best ? fmt(*t_best, 1) : "-") << " | "
-       << (t_dep && t_best ? (*t_dep < *t_best ? "yes" : "**no**") : "-") << " | " << dep_dyn
-       << " / " << (fewest ? std::to_string(*fewest) : "-") << " |\n";
+    const auto show = [](const std::optional<double>& t) {
+      if (!t) return std::string("-");
+      return std::isfinite(*t) ? fmt(*t, 1) : std::string("never");
+    };
+    std::string ahead = "-";
+    if (t_dep && t_best && (std::isfinite(*t_dep) || std::isfinite(*t_best))) {
+      ahead = *t_dep < *t_best ? "yes" : "**no**";
+    }
+    md << "| " << scenario << " | " << show(t_dep) << " | " << best << " | " << show(t_best)
+       << " | " << ahead << " | " << dep_dyn << " / " << (fewest ? std::to_string(*fewest) : "-")
+       << " |\n";
   }
   md << "\n## Plots\n\n";
   if (plots.empty()) md << plot_note << "\n";

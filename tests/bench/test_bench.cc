@@ -155,11 +155,11 @@ TEST(Bench, RunDirectoriesAndManifestRoundTrip) {
 // Writes a finished episode's metrics.json and timing.json with the given figures.
 void writeEpisode(const fs::path& out, const dep::BenchRun& run, double exploration_s,
                   std::optional<double> t95, double length_m, int dynamic,
-                  const std::vector<double>& replan_ms) {
+                  const std::vector<double>& replan_ms, const std::string& status = "complete") {
   const fs::path dir = dep::runDirectory(out, run);
   fs::create_directories(dir);
   nlohmann::json m;
-  m["status"] = "complete";
+  m["status"] = status;
   m["duration_s"] = exploration_s + 1.0;
   m["exploration_time_s"] = exploration_s;
   m["time_to_coverage_s"] = {{"0.50", 10.0},
@@ -225,8 +225,8 @@ TEST(BenchReport, MergesShardsAndComputesTheTables) {
   EXPECT_NE(md.find("| hall | dep | 1.5 | 2.00 / 3.00 | 0.00 (0) | 0.50 (1) | 1/2 |"),
             std::string::npos)
       << md;
-  // Time to 95 %: dep 85, frontier (301 counted for the run that never reached it + 150) / 2.
-  EXPECT_NE(md.find("| hall | 85.0 | frontier | 225.5 | yes | 1 / 2 |"), std::string::npos) << md;
+  // Time to 95 %: dep 85; frontier's first run ended by itself below 95 %: it never gets there.
+  EXPECT_NE(md.find("| hall | 85.0 | frontier | never | yes | 1 / 2 |"), std::string::npos) << md;
   EXPECT_NE(md.find("no plots here"), std::string::npos);
 
   const std::string jsonl = dep::resultsJsonl(found.rows, a);
@@ -240,6 +240,22 @@ TEST(BenchReport, MergesShardsAndComputesTheTables) {
     ++count;
   }
   EXPECT_EQ(count, 5);
+}
+
+TEST(BenchReport, ARunCutOffByTheCapCountsAsALowerBoundAndOneThatEndedBelow95NeverGetsThere) {
+  const fs::path a = scratch("t95_rules");
+  writeEpisode(a, {"hall", "dep", 1}, 500.0, 400.0, 30.0, 0, {});
+  // aep: cut off at 351 s by the cap (a lower bound, ahead of dep's 400); rhnbv: ended at 201 s
+  // below 95 %.
+  writeEpisode(a, {"hall", "aep", 1}, 350.0, std::nullopt, 30.0, 0, {}, "time_limit");
+  writeEpisode(a, {"hall", "rhnbv", 1}, 200.0, std::nullopt, 30.0, 0, {});
+  const std::string md = dep::reportMarkdown(dep::collectBenchRows({a}), {a}, {}, "");
+  EXPECT_NE(md.find("| hall | 400.0 | aep | 351.0 | **no** | 0 / 0 |"), std::string::npos) << md;
+  // Both others now never get there (the paper order names RH-NBV first).
+  writeEpisode(a, {"hall", "aep", 2}, 350.0, std::nullopt, 30.0, 0, {});
+  writeEpisode(a, {"hall", "dep", 2}, 500.0, 400.0, 30.0, 0, {});
+  const std::string md2 = dep::reportMarkdown(dep::collectBenchRows({a}), {a}, {}, "");
+  EXPECT_NE(md2.find("| hall | 400.0 | rhnbv | never | yes | 0 / 0 |"), std::string::npos) << md2;
 }
 
 TEST(BenchReport, MalformedEpisodeFilesNameTheFileAndField) {

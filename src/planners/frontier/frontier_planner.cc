@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <queue>
 #include <set>
 
@@ -286,19 +287,39 @@ PlanningResult FrontierPlanner::plan(const PlanningRequest& request,
     return result;
   }
 
-  // 4. The nearest reachable cluster whose path is safe to fly.
-  std::set<std::int32_t> rejected;
+  // 4. The nearest reachable cluster whose path is safe to fly. The first search stops at the
+  // nearest cluster's first voxel; only if that path is unsafe does a second search collect the
+  // next max_candidates - 1 clusters' first voxels in one go. Dijkstra settles voxels in the
+  // same order whatever the stop rule, so these are the goals a search restarted after each
+  // rejection would stop at, for two searches instead of up to max_candidates.
+  const auto labelOf = [&](const VoxelIndex& v) {
+    return label[static_cast<std::size_t>(range.linear(v))];
+  };
+  std::optional<FreeSpaceSearch> search;
+  search.emplace(checker, here, [&](const VoxelIndex& v, double) { return labelOf(v) >= 0; });
+  std::vector<VoxelIndex> goals;  // candidate goals, nearest first
+  if (search->stoppedAt()) goals.push_back(*search->stoppedAt());
+  std::size_t next_goal = 0;
+  bool widened = false;
   int tried = 0;
   while (tried < params_.max_candidates) {
-    const FreeSpaceSearch search(checker, here, [&](const VoxelIndex& v, double) {
-      const std::int32_t id = label[static_cast<std::size_t>(range.linear(v))];
-      return id >= 0 && rejected.count(id) == 0;
-    });
-    if (!search.stoppedAt()) break;
+    if (next_goal == goals.size()) {
+      if (widened || goals.empty()) break;
+      widened = true;
+      std::set<std::int32_t> listed;
+      for (const VoxelIndex& g : goals) listed.insert(labelOf(g));
+      search.emplace(checker, here, [&](const VoxelIndex& v, double) {
+        const std::int32_t id = labelOf(v);
+        if (id < 0 || !listed.insert(id).second) return false;
+        goals.push_back(v);
+        return static_cast<int>(goals.size()) >= params_.max_candidates;
+      });
+      if (next_goal == goals.size()) break;
+    }
     ++tried;
-    const VoxelIndex goal = *search.stoppedAt();
-    const std::int32_t id = label[static_cast<std::size_t>(range.linear(goal))];
-    std::vector<Vec3> points = shortcutPath(checker, search.pathTo(goal));
+    const VoxelIndex goal = goals[next_goal++];
+    const std::int32_t id = labelOf(goal);
+    std::vector<Vec3> points = shortcutPath(checker, search->pathTo(goal));
     if (points.size() < 2) points.push_back(lattice.center(goal));
     std::vector<Pose> poses = travelPoses(request.current, points);
     const Vec3 to = clusters_[static_cast<std::size_t>(id)].centroid_m - poses.back().position_m;
@@ -315,9 +336,8 @@ PlanningResult FrontierPlanner::plan(const PlanningRequest& request,
     if (!profile) {
       context_.log.debug("frontier: path to cluster " + std::to_string(id) + " (" +
                          std::to_string(points.size()) + " points, " +
-                         std::to_string(search.distance_m(goal)) + " m) " +
+                         std::to_string(search->distance_m(goal)) + " m) " +
                          (leaves ? "leaves free space" : "is threatened") + "; next cluster");
-      rejected.insert(id);
       if (stop()) break;
       continue;
     }
@@ -334,8 +354,8 @@ PlanningResult FrontierPlanner::plan(const PlanningRequest& request,
         std::to_string(clusters_[static_cast<std::size_t>(id)].centroid_m.y()) + ", " +
         std::to_string(clusters_[static_cast<std::size_t>(id)].centroid_m.z()) + ")");
     result.stats.emplace_back("clusters", static_cast<double>(clusters_.size()));
-    result.stats.emplace_back("goal_distance_m", search.distance_m(goal));
-    result.stats.emplace_back("searched_voxels", static_cast<double>(search.settledCount()));
+    result.stats.emplace_back("goal_distance_m", search->distance_m(goal));
+    result.stats.emplace_back("searched_voxels", static_cast<double>(search->settledCount()));
     last_goal_ = poses.back().position_m;
     if (turn) last_turn_ = poses.back().position_m;
     // The cluster's voxels near the goal and in its view: what this goal is for.
