@@ -91,24 +91,29 @@ def replan_time(rows, base, out):
     if not data:
         return None
     scenarios = sorted({s for s, _ in data})
-    fig, ax = plt.subplots(figsize=(max(6.0, 1.1 * len(data) + 2), 4.2))
-    labels, series, colours = [], [], []
-    for s in scenarios:
-        for p in sorted({p for sc, p in data if sc == s}, key=planner_key):
-            labels.append(f"{s}\n{p}")
-            series.append(data[(s, p)])
-            colours.append(COLOURS.get(p, "#bcbd22"))
-    box = ax.boxplot(series, labels=labels, showfliers=True, patch_artist=True,
-                     flierprops={"markersize": 2})
-    for patch, colour in zip(box["boxes"], colours):
-        patch.set_facecolor(colour)
-        patch.set_alpha(0.5)
-    ax.set_yscale("log")
-    ax.yaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
-    ax.yaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
-    ax.set_ylabel("replanning CPU time [ms]")
-    ax.grid(alpha=0.3, axis="y")
-    plt.setp(ax.get_xticklabels(), fontsize=7)
+    # One panel per scenario (four to a row), one box per planner, on a shared log axis.
+    cols = min(4, len(scenarios))
+    lines = math.ceil(len(scenarios) / cols)
+    fig, axes = plt.subplots(lines, cols, figsize=(3.6 * cols, 3.2 * lines), squeeze=False,
+                             sharey=True)
+    for k, s in enumerate(scenarios):
+        ax = axes[k // cols][k % cols]
+        planners = sorted({p for sc, p in data if sc == s}, key=planner_key)
+        box = ax.boxplot([data[(s, p)] for p in planners], labels=planners, showfliers=True,
+                         patch_artist=True, flierprops={"markersize": 2})
+        for patch, p in zip(box["boxes"], planners):
+            patch.set_facecolor(COLOURS.get(p, "#bcbd22"))
+            patch.set_alpha(0.5)
+        ax.set_yscale("log")
+        ax.yaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
+        ax.yaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+        ax.set_title(s)
+        if k % cols == 0:
+            ax.set_ylabel("replanning CPU time [ms]")
+        ax.grid(alpha=0.3, axis="y")
+        plt.setp(ax.get_xticklabels(), fontsize=8)
+    for k in range(len(scenarios), lines * cols):
+        axes[k // cols][k % cols].axis("off")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "replan_time.png"), dpi=110)
     plt.close(fig)
