@@ -80,6 +80,7 @@ FreeSpaceSearch::FreeSpaceSearch(const CollisionChecker& checker, const Vec3& st
   }
 
   const double res = lattice.resolution();
+  const bool cube_rule = (2.0 * checker.halfExtent_m().array() >= res).all();
   while (!open.empty()) {
     const Entry e = open.top();
     open.pop();
@@ -107,8 +108,22 @@ FreeSpaceSearch::FreeSpaceSearch(const CollisionChecker& checker, const Vec3& st
           if (nd >= dist_[static_cast<std::size_t>(k)]) continue;
           if (!fitsAt(k)) continue;
           // A face step sweeps exactly the union of the two boxes (the step is shorter than the
-          // box); a diagonal one also sweeps corners outside both.
-          if (axes > 1 && !checker.segmentFree(c, lattice.center(w))) continue;
+          // box); a diagonal one also sweeps corners outside both. Those lie inside the boxes at
+          // the other centres of the cube the step spans (together they fill the sweep's bounding
+          // box when the box is at least a voxel wide), so when all of those fit the step is
+          // free; otherwise the sweep is checked exactly.
+          if (axes > 1) {
+            bool cube_fits = cube_rule;
+            for (int cz = 0; cz <= std::abs(dz) && cube_fits; ++cz) {
+              for (int cy = 0; cy <= std::abs(dy) && cube_fits; ++cy) {
+                for (int cx = 0; cx <= std::abs(dx) && cube_fits; ++cx) {
+                  const VoxelIndex u = v + VoxelIndex(cx * dx, cy * dy, cz * dz);
+                  cube_fits = range_.contains(u) && fitsAt(range_.linear(u));
+                }
+              }
+            }
+            if (!cube_fits && !checker.segmentFree(c, lattice.center(w))) continue;
+          }
           dist_[static_cast<std::size_t>(k)] = nd;
           parent_[static_cast<std::size_t>(k)] = e.k;
           open.push({nd, k});
