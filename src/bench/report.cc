@@ -89,12 +89,18 @@ std::string fmtMeanStd(const std::vector<double>& values, int digits) {
   return fmt(m->mean, digits) + " ± " + fmt(m->std, digits);
 }
 
-// "mean ± std" over the values that exist, with "(k/n)" when some runs lack one.
-std::string fmtPartial(const std::vector<std::optional<double>>& values, int digits) {
+// The values that exist.
+std::vector<double> present(const std::vector<std::optional<double>>& values) {
   std::vector<double> have;
   for (const auto& v : values) {
     if (v) have.push_back(*v);
   }
+  return have;
+}
+
+// "mean ± std" over the values that exist, with "(k/n)" when some runs lack one.
+std::string fmtPartial(const std::vector<std::optional<double>>& values, int digits) {
+  const std::vector<double> have = present(values);
   std::string s = fmtMeanStd(have, digits);
   if (have.size() != values.size()) {
     s += " (" + std::to_string(have.size()) + "/" + std::to_string(values.size()) + ")";
@@ -388,13 +394,7 @@ std::string reportMarkdown(const BenchRows& found, const std::vector<fs::path>& 
     // that reached it, "(k/n)" when some did not. 0 when no oracle run reached it.
     const Group* oracle = findPlanner(planners, "oracle");
     double t_oracle = 0.0;
-    if (oracle != nullptr) {
-      std::vector<double> reached;
-      for (const auto& t : collectOpt(*oracle, t95)) {
-        if (t) reached.push_back(*t);
-      }
-      t_oracle = meanOf(reached).value_or(0.0);
-    }
+    if (oracle != nullptr) t_oracle = meanOf(present(collectOpt(*oracle, t95))).value_or(0.0);
     std::optional<double> t_min;
     for (const auto& [p, g] : planners) {
       for (const BenchRow* row : g) {
@@ -419,11 +419,8 @@ std::string reportMarkdown(const BenchRows& found, const std::vector<fs::path>& 
         return r.timeOrDuration_s() > 0 ? r.compute_time_s / r.timeOrDuration_s() : 0.0;
       });
       const auto mean_fraction = meanOf(fractions);
-      std::vector<double> reached;
       const auto t95s = collectOpt(g, t95);
-      for (const auto& t : t95s) {
-        if (t) reached.push_back(*t);
-      }
+      const std::vector<double> reached = present(t95s);
       const std::string partial =
           reached.size() == t95s.size()
               ? ""

@@ -120,10 +120,9 @@ double startTrust_m(const CollisionChecker& checker) {
 bool startSegmentFree(const CollisionChecker& checker, const Vec3& robot_m, const Vec3& node_m,
                       double trust_m) {
   if (checker.segmentFree(robot_m, node_m)) return true;
-  const double kTrust = trust_m;
   const double len = (node_m - robot_m).norm();
-  const Vec3 mid = len > kTrust ? Vec3(robot_m + (node_m - robot_m) * (kTrust / len)) : node_m;
-  if (len > kTrust && !checker.segmentFree(mid, node_m)) return false;
+  const Vec3 mid = len > trust_m ? Vec3(robot_m + (node_m - robot_m) * (trust_m / len)) : node_m;
+  if (len > trust_m && !checker.segmentFree(mid, node_m)) return false;
   if (!checker.isFree(node_m)) return false;
   const OccupancyMap& map = checker.map();
   bool clear = true;

@@ -658,8 +658,9 @@ PlanningResult OraclePlanner::plan(const PlanningRequest& request,
     const std::size_t chosen = tour_[next_++];
     const std::int64_t gain = unseenBy(chosen, known);
     const View& view = views_[chosen];
-    // Flown to once: whatever it did not show then, it will not show later (the sensor saw less
-    // than the model predicts), so no later cover may choose it again.
+    // Tried once: flown to, it shows what it will ever show (the sensor may see less than the
+    // model predicts); out of reach or unsafe to fly to now, it is dropped too. Either way no
+    // later cover may choose it again, so the Oracle cannot circle between viewpoints.
     seen_[chosen].clear();
     const VoxelIndex goal = range.fromLinear(view.voxel);
     const FreeSpaceSearch search(*truth_checker_, here,
