@@ -34,6 +34,9 @@ constexpr double kSightingEnd_s = 1.0;
 // A trajectory whose first waypoint is farther than this from the vehicle was planned from where
 // the vehicle was when the (charged) computation started [m].
 constexpr double kStartTolerance_m = 1e-3;
+// The static re-check skips samples this close to the robot when the robot's own box is not
+// known free (as DEP's own flown-profile check does).
+constexpr double kBlockedSkip_m = 0.3;
 
 std::string numberText(double v) {
   char buf[64];
@@ -62,6 +65,7 @@ constexpr std::pair<const char*, RaySampling> kRaySamplings[] = {
 template <typename P, typename F>
 void visitSessionParams(P& p, F&& f) {
   f("session.start_scan", p.session.start_scan);
+  f("session.recheck_static", p.session.recheck_static);
   f("session.plan_budget_s", p.session.plan_budget_s);
   f("session.sample_period_s", p.session.sample_period_s);
   f("session.max_failed_plans", p.session.max_failed_plans);
@@ -259,6 +263,9 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
   OccupancyMap& map = *result.map;
   Esdf& esdf = *result.esdf;
   const CollisionChecker collision(map, scenario.robot, sp.collision, &esdf);
+  // The bare robot box, for re-checking the trajectory in flight (planners may pass where the
+  // margin does not fit, e.g. a narrow door).
+  const CollisionChecker bare_collision(map, scenario.robot, CollisionParams{}, &esdf);
   DynamicObstacleTracker tracker(sp.tracker);
   Rng rng = Rng(options.seed).fork(kPlannerRngStream);
   ComputeCharger charger(sp.compute);
@@ -399,6 +406,7 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
     PlanningResult result;
     double apply_at_s = 0.0;
     bool replan = false;
+    bool blocked = false;  // asked because the map now blocks the trajectory being flown
   };
   std::optional<Pending> pending;
   Trajectory current;  // the trajectory being flown, when flying_trajectory
@@ -410,7 +418,7 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
   constexpr double kObstacleWait_s = 0.5;
   std::int64_t known_at_failure = -1;  // map.knownCount() at the last failure
 
-  auto callPlanner = [&](bool replan) {
+  auto callPlanner = [&](bool replan, bool blocked = false) {
     PlanningRequest request;
     request.current = vehicle.pose();
     request.velocity_mps = vehicle.velocity_mps();
@@ -433,7 +441,7 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
       options.log.debug(std::string(replan ? "replan: " : "plan: ") + toString(r.status) +
                         (r.message.empty() ? "" : " (" + r.message + ")"));
     }
-    pending = Pending{std::move(r), sim.now_s() + charged_s, replan};
+    pending = Pending{std::move(r), sim.now_s() + charged_s, replan, blocked};
   };
 
   auto fly = [&](const Trajectory& t) {
@@ -461,8 +469,10 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
       if (status == PlanningStatus::kTrajectory && !p.result.trajectory.empty()) {
         fly(p.result.trajectory);
         recordThreatAnswered();
-      } else if (status == PlanningStatus::kNoSafePath) {
-        vehicle.stop();  // hover; the next frame checks the threat again
+      } else if (status == PlanningStatus::kNoSafePath || p.blocked) {
+        // Hover: the next frame checks the threat again. A trajectory the map now blocks is
+        // not flown on whatever the answer; once the vehicle is at rest the planner plans anew.
+        vehicle.stop();
         flying_trajectory = false;
         recordThreatAnswered();
       }
@@ -526,6 +536,40 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
     return threat.threatened;
   };
 
+  // The static re-check: surfaces seen in flight (a wall first seen edge-on, the far side of a
+  // door) can block the trajectory being flown, which was planned on an older map. After a frame
+  // that made voxels occupied, the rest of the flown profile is sampled (at most 5 cm apart)
+  // against the bare robot box. The robot's own surroundings are skipped if the robot itself
+  // does not fit there (its voxels may not be known free yet).
+  const auto newlyOccupied = [&]() {
+    for (const VoxelIndex& v : update.occupancy_flips) {
+      if (map.state(v) == VoxelState::kOccupied) return true;
+    }
+    return false;
+  };
+  auto blocked = [&]() {
+    if (!sp.session.recheck_static || !flying_trajectory || vehicle.idle() || !newlyOccupied())
+      return false;
+    const TrajectoryProfile& profile = vehicle.profile();
+    const Vec3 here = vehicle.pose().position_m;
+    const bool here_free = bare_collision.isFree(here);
+    const double dt = 0.05 / std::max(scenario.robot.max_speed_mps, 1e-3);
+    for (double t = vehicle.profileTime_s(); t <= profile.duration_s() + dt; t += dt) {
+      const Vec3 p = profile.sample(t).position_m;
+      if (!here_free && (p - here).norm() < kBlockedSkip_m) continue;
+      if (bare_collision.isFree(p)) continue;
+      char buf[160];
+      std::snprintf(
+          buf, sizeof(buf),
+          "t %.2f s: the map now blocks the trajectory at (%.2f, %.2f, %.2f), %.2f s ahead",
+          sim.now_s(), p.x(), p.y(), p.z(), t - vehicle.profileTime_s());
+      options.log.debug(buf);
+      ++ex.blocked_trajectories;
+      return true;
+    }
+    return false;
+  };
+
   DepthImage first = sim.captureNow();
   processFrame(first);
   bool new_frame = true;
@@ -558,6 +602,10 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
         if (applyIfDue()) break;
       } else {
         threat_first_s.reset();
+        if (blocked()) {
+          callPlanner(true, true);
+          if (applyIfDue()) break;
+        }
       }
     }
     new_frame = false;

@@ -72,6 +72,7 @@ void addExploreMetrics(const ExploreRecord& e, Json& j) {
   j["exploration_time_s"] = optNumber(e.exploration_time_s);
   j["iterations"] = e.iterations;
   j["replans"] = e.replans;
+  j["blocked_trajectories"] = e.blocked_trajectories;
   j["compute_time_s"] = hide ? Json(nullptr) : number(e.computeCpu_s());
   j["charged_time_s"] = number(e.charged_s());  // simulated time: fixed charges are deterministic
   j["plan_time_ms"] = summaryJson(callCpu(e, false), 1e3, hide);

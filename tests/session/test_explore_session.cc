@@ -54,7 +54,7 @@ struct CallLog {
 
 // Flies to each goal in turn along a straight segment (the goals are chosen free in the test
 // rooms), then reports completion. Replanning requests get `replan_answer` (an empty stop when it
-// is kNoSafePath).
+// is kNoSafePath); with `skip_on_replan` the goal being flown to is given up too.
 class GoalPlanner final : public ExplorationPlanner {
  public:
   GoalPlanner(std::vector<Vec3> goals, bool dynamic, PlanningStatus replan_answer,
@@ -74,6 +74,7 @@ class GoalPlanner final : public ExplorationPlanner {
                            request.current.position_m});
     PlanningResult r;
     if (request.replan) {
+      if (skip_on_replan && next_ < goals_.size()) ++next_;
       r.status = replan_answer_;
       return r;
     }
@@ -107,6 +108,7 @@ class GoalPlanner final : public ExplorationPlanner {
     p.set("goal_count", std::to_string(goals_.size()));
     return p;
   }
+  bool skip_on_replan = false;
 
  private:
   static constexpr double kReached_m = 0.15;
@@ -139,13 +141,16 @@ struct Fixture {
   std::vector<Vec3> goals{{2, 0, 1}, {2, 1.2, 1}, {-2, 1.2, 1}};
   bool dynamic = true;
   PlanningStatus replan_answer = PlanningStatus::kNoSafePath;
+  bool skip_on_replan = false;
   std::shared_ptr<CallLog> log = std::make_shared<CallLog>();
   PlannerRegistry registry;
 
   Fixture() {
     registry.add("goals", "scripted goals", [this](const ParamSet& params) {
       params.requireAllUsed("goals");
-      return std::make_unique<GoalPlanner>(goals, dynamic, replan_answer, log);
+      auto p = std::make_unique<GoalPlanner>(goals, dynamic, replan_answer, log);
+      p->skip_on_replan = skip_on_replan;
+      return p;
     });
     registry.add("no_progress", "never progresses", [this](const ParamSet& params) {
       params.requireAllUsed("no_progress");
@@ -302,8 +307,11 @@ TEST(ExploreSession, AWalkerCrossingThePathTriggersReplans) {
       runExploration(room(kCrossingWalker), f.registry, options("goals", 120.0));
   EXPECT_GT(f.log->replans(), 0);
   EXPECT_EQ(r.record.explore->replans, f.log->replans());
-  // Replans answered with a stop were commands: their latency was recorded.
-  EXPECT_EQ(r.record.explore->replan_latency_s.size(), static_cast<std::size_t>(f.log->replans()));
+  // Replans for a threat answered with a stop were commands: their latency was recorded. The
+  // others were asked because the walker's returns in the map blocked the trajectory.
+  EXPECT_EQ(r.record.explore->replan_latency_s.size() +
+                static_cast<std::size_t>(r.record.explore->blocked_trajectories),
+            static_cast<std::size_t>(f.log->replans()));
   for (double l : r.record.explore->replan_latency_s) {
     EXPECT_GE(l, 0.05 - 1e-9);  // at least the charged compute (compute.fixed_s default)
   }
@@ -313,14 +321,52 @@ TEST(ExploreSession, AWalkerCrossingThePathTriggersReplans) {
     moving_replan = moving_replan || (c.replan && c.had_trajectory);
   EXPECT_TRUE(moving_replan);
 
-  // The same run with a planner that does not handle moving obstacles is never asked to replan.
+  // The same run with a planner that does not handle moving obstacles is never asked to replan
+  // for a threat, only when the walker's returns in the map block its trajectory.
   Fixture g;
   g.goals = f.goals;
   g.dynamic = false;
   const ExploreResult s =
       runExploration(room(kCrossingWalker), g.registry, options("goals", 120.0));
+  EXPECT_EQ(g.log->replans(), s.record.explore->blocked_trajectories);
+  EXPECT_EQ(s.record.explore->replans, g.log->replans());
+  EXPECT_TRUE(s.record.explore->replan_latency_s.empty());
+}
+
+TEST(ExploreSession, AWallSeenInFlightStopsTheTrajectoryThroughIt) {
+  // A wall across the room 4.3 m from the start, beyond the camera's 4 m range during the start
+  // scan. The scripted planner flies straight through it (it ignores the map); on a replan
+  // request it gives that goal up and answers no_safe_path, then flies to a free goal.
+  const std::string wall = "  - box: {size: [0.1, 2.4, 2.6], pose: {position: [1.65, 0, 1.3]}}\n";
+  const Scenario sc = room(wall, "[-2.7, 0, 1]");
+  const auto run = [&](bool recheck, Fixture& f) {
+    f.goals = {{2.6, 0, 1}, {-2, 1.5, 1}};
+    f.skip_on_replan = true;
+    ExploreOptions o = options("goals", 80.0);
+    o.params.set("session.recheck_static", recheck ? "true" : "false");
+    return runExploration(sc, f.registry, o);
+  };
+  Fixture f;
+  const ExploreResult r = run(true, f);
+  EXPECT_EQ(r.record.status, "complete");
+  EXPECT_EQ(r.record.safety.static_collisions, 0);
+  EXPECT_GE(r.record.explore->blocked_trajectories, 1);
+  ASSERT_GE(f.log->replans(), 1);
+  // Asked while still well short of the wall (robot box front at x + 0.2).
+  for (const auto& c : f.log->calls) {
+    if (c.replan) {
+      EXPECT_LT(c.position_m.x(), 1.6 - 0.2 - 0.3);
+      break;
+    }
+  }
+  EXPECT_NEAR((r.record.trajectory.back().pose.position_m - Vec3(-2, 1.5, 1)).norm(), 0.0, 0.05);
+
+  // Without the re-check the vehicle flies into the wall.
+  Fixture g;
+  const ExploreResult s = run(false, g);
+  EXPECT_GT(s.record.safety.static_collisions, 0);
+  EXPECT_EQ(s.record.explore->blocked_trajectories, 0);
   EXPECT_EQ(g.log->replans(), 0);
-  EXPECT_EQ(s.record.explore->replans, 0);
 }
 
 TEST(ExploreSession, DynamicCollisionsAreExplained) {

@@ -75,8 +75,11 @@ struct ExploreRecord {
   bool deterministic = false;  ///< compute mode: fixed charges, no budgets, no CPU figures
   /// Simulated time at which the planner declared completion, if it did.
   std::optional<double> exploration_time_s;
-  int iterations = 0;                      ///< replan=false plan() calls
-  int replans = 0;                         ///< replan=true plan() calls
+  int iterations = 0;  ///< replan=false plan() calls
+  int replans = 0;     ///< replan=true plan() calls
+  /// Frames on which the map (grown in flight) blocked the trajectory being flown, so the
+  /// session asked for a replan (see the static re-check in explore_session.cc).
+  int blocked_trajectories = 0;
   std::vector<PlanCallRecord> plan_calls;  ///< every plan() call in order
   /// Per threat answered with a command (new trajectory or stop): simulated time from the frame
   /// the threat was first detected to the command [s].

@@ -1350,11 +1350,13 @@ PlanningResult DepPlanner::evade(const PlanningRequest& request, const ShortestP
       }
     }
   }
-  char line[200];
+  char line[260];
+  const Vec3 to = best ? best->waypoints.back().position_m : request.current.position_m;
   std::snprintf(line, sizeof(line),
-                "dep: evade: hover penalty %.3f m^2 s, clearance %.2f m s; best %.3f, %.2f (%s)",
+                "dep: evade: hover penalty %.3f m^2 s, clearance %.2f m s; best %.3f, %.2f (%s to "
+                "(%.2f, %.2f, %.2f), %zu waypoints)",
                 hover.penalty, hover.clearance, best_score.penalty, best_score.clearance,
-                best ? "fly" : "hover");
+                best ? "fly" : "hover", to.x(), to.y(), to.z(), best ? best->waypoints.size() : 0);
   context_.log.debug(line);
   if (!best || !better(best_score, hover, 0.1)) return r;
   PlanningRequest no_refine = request;
