@@ -35,8 +35,10 @@ constexpr double kSightingEnd_s = 1.0;
 // the vehicle was when the (charged) computation started [m].
 constexpr double kStartTolerance_m = 1e-3;
 // The static re-check skips samples this close to the robot when the robot's own box is not
-// known free (as DEP's own flown-profile check does).
+// known free (as DEP's own flown-profile check does), and looks this far ahead: several times
+// the 0.6 s a stop from full speed takes, with the planning delay.
 constexpr double kBlockedSkip_m = 0.3;
+constexpr double kBlockHorizon_s = 3.0;
 
 std::string numberText(double v) {
   char buf[64];
@@ -537,32 +539,28 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
   };
 
   // The static re-check: surfaces seen in flight (a wall first seen edge-on, the far side of a
-  // door) can block the trajectory being flown, which was planned on an older map. After a frame
-  // that made voxels occupied, the rest of the flown profile is sampled (at most 5 cm apart)
-  // against the bare robot box. The robot's own surroundings are skipped if the robot itself
-  // does not fit there (its voxels may not be known free yet).
-  const auto newlyOccupied = [&]() {
-    for (const VoxelIndex& v : update.occupancy_flips) {
-      if (map.state(v) == VoxelState::kOccupied) return true;
-    }
-    return false;
-  };
+  // door) can block the trajectory being flown, which was planned on an older map. Every frame
+  // the next kBlockHorizon_s of the flown profile is sampled (at most 5 cm apart) against the bare
+  // robot box; a block farther ahead may still clear (a person's returns) and is looked at again
+  // as it comes nearer. The robot's own surroundings are skipped if the robot itself does not fit
+  // there (its voxels may not be known free yet).
   auto blocked = [&]() {
-    if (!sp.session.recheck_static || !flying_trajectory || vehicle.idle() || !newlyOccupied())
-      return false;
+    if (!sp.session.recheck_static || !flying_trajectory || vehicle.idle()) return false;
     const TrajectoryProfile& profile = vehicle.profile();
     const Vec3 here = vehicle.pose().position_m;
     const bool here_free = bare_collision.isFree(here);
     const double dt = 0.05 / std::max(scenario.robot.max_speed_mps, 1e-3);
-    for (double t = vehicle.profileTime_s(); t <= profile.duration_s() + dt; t += dt) {
-      const Vec3 p = profile.sample(t).position_m;
+    const double t0 = vehicle.profileTime_s();
+    const double t1 = std::min(profile.duration_s(), t0 + kBlockHorizon_s);
+    for (double t = t0; t <= t1 + dt; t += dt) {
+      const Vec3 p = profile.sample(std::min(t, t1)).position_m;
       if (!here_free && (p - here).norm() < kBlockedSkip_m) continue;
       if (bare_collision.isFree(p)) continue;
       char buf[160];
       std::snprintf(
           buf, sizeof(buf),
           "t %.2f s: the map now blocks the trajectory at (%.2f, %.2f, %.2f), %.2f s ahead",
-          sim.now_s(), p.x(), p.y(), p.z(), t - vehicle.profileTime_s());
+          sim.now_s(), p.x(), p.y(), p.z(), std::min(t, t1) - t0);
       options.log.debug(buf);
       ++ex.blocked_trajectories;
       return true;

@@ -87,8 +87,9 @@ struct PlanningRequest {
   Pose current;  ///< odometry
   Vec3 velocity_mps = Vec3::Zero();
   double time_s = 0.0;  ///< simulated time
-  /// True when the current trajectory is threatened by a moving obstacle: plan an alternative
-  /// quickly from the existing knowledge (DEP: through the roadmap with lambda_r, no sampling).
+  /// True when the current trajectory is threatened by a moving obstacle, or the map grown in
+  /// flight blocks it: plan an alternative quickly from the existing knowledge (DEP: through the
+  /// roadmap with lambda_r, no sampling).
   bool replan = false;
   const Trajectory* current_trajectory = nullptr;  ///< the trajectory being flown, if any
 };

@@ -58,9 +58,9 @@ struct ExploreOptions {
 /// The "session.*" parameter group: how the loop drives the planner.
 struct SessionParams {
   bool start_scan = true;  ///< 360 deg yaw scan in place before the first plan, default on
-  /// Re-check the trajectory being flown against the map after every frame that made voxels
-  /// occupied, and ask for a replan (and stop unless a new trajectory comes) when the bare robot
-  /// box no longer fits somewhere along it, default on.
+  /// Re-check the next 3 s of the trajectory being flown against the map every frame, and ask
+  /// for a replan (and stop unless a new trajectory comes) when the bare robot box no longer fits
+  /// somewhere there, default on.
   bool recheck_static = true;
   double plan_budget_s = 2.0;    ///< CPU budget of one plan() call in measured mode [s], default 2
   double sample_period_s = 0.1;  ///< trajectory.csv sampling period [s], default 0.1
