@@ -867,8 +867,12 @@ bool DepPlanner::threatened(const std::vector<Pose>& waypoints,
     const Vec3 p = profile.sample(t).position_m;
     if (!start_free && (p - start).norm() < 0.3) continue;
     if (!tight_->isFree(p)) {
-      context_.log.debug("dep: flown profile leaves free space at t = " + std::to_string(t) +
-                         " s; path rejected");
+      char line[160];
+      std::snprintf(line, sizeof(line),
+                    "dep: flown profile leaves free space at t = %.2f s, (%.2f, %.2f, %.2f); path "
+                    "rejected",
+                    t, p.x(), p.y(), p.z());
+      context_.log.debug(line);
       return true;
     }
   }
