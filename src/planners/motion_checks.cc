@@ -7,6 +7,7 @@
 #include "dep/geometry/dda.h"
 #include "dep/map/occupancy_map.h"
 #include "dep/planning/collision_checker.h"
+#include "dep/planning/profile_check.h"
 
 namespace dep {
 
@@ -44,32 +45,9 @@ TrajectoryProfile flownProfile(const PlanningContext& context, const MotionModel
 
 bool profileLeavesFreeSpace(const CollisionChecker& checker, const TrajectoryProfile& profile,
                             const Vec3& start, double max_speed_mps) {
-  const bool start_free = checker.isFree(start);
-  const OccupancyMap& map = checker.map();
-  const VoxelLattice& lattice = map.lattice();
-  // The robot's own surroundings, the box at the start grown by a voxel: the camera never sees
-  // straight above or below it, and the robot being there proves that space free, so unknown
-  // voxels there count as free (occupied ones do not).
-  const Vec3 reach = checker.halfExtent_m() + Vec3::Constant(lattice.resolution());
-  const VoxelIndex lo = lattice.indexOf(start - reach);
-  const VoxelIndex hi = lattice.indexOf(start + reach);
-  const auto trusted = [&](const VoxelIndex& v) {
-    return (v.array() >= lo.array()).all() && (v.array() <= hi.array()).all();
-  };
-  const double dt = 0.05 / max_speed_mps;
-  std::vector<VoxelIndex> footprint;
-  for (double t = 0.0; t <= profile.duration_s() + dt; t += dt) {
-    const Vec3 p = profile.sample(t).position_m;
-    if (!start_free && (p - start).norm() < 0.3) continue;
-    if (checker.isFree(p)) continue;
-    if (!map.bounds().contains(p)) return true;
-    checker.footprintVoxels(p, footprint);
-    for (const VoxelIndex& v : footprint) {
-      const VoxelState st = map.state(v);
-      if (st == VoxelState::kOccupied || (st == VoxelState::kUnknown && !trusted(v))) return true;
-    }
-  }
-  return false;
+  ProfileCheckOptions options;
+  options.trust_start_surroundings = true;
+  return firstProfileExit(checker, profile, start, max_speed_mps, options).has_value();
 }
 
 bool profileThreatened(const ObstaclePredictor* predictor, const TrajectoryProfile& profile,

@@ -11,6 +11,7 @@ dep_add_component(planning SOURCES
   roadmap.cc
   graph_search.cc
   collision_checker.cc
+  profile_check.cc
   gain_evaluator.cc
   free_space_search.cc
   obstacle_predictor.cc

@@ -7,12 +7,14 @@
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <utility>
 
 #include "dep/core/clock.h"
 #include "dep/core/config_error.h"
 #include "dep/core/rng.h"
 #include "dep/io/params_file.h"
+#include "dep/planning/profile_check.h"
 #include "dep/session/coverage.h"
 #include "dep/session/outputs.h"
 
@@ -546,26 +548,22 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
   // there (its voxels may not be known free yet).
   auto blocked = [&]() {
     if (!sp.session.recheck_static || !flying_trajectory || vehicle.idle()) return false;
-    const TrajectoryProfile& profile = vehicle.profile();
-    const Vec3 here = vehicle.pose().position_m;
-    const bool here_free = bare_collision.isFree(here);
-    const double dt = 0.05 / std::max(scenario.robot.max_speed_mps, 1e-3);
-    const double t0 = vehicle.profileTime_s();
-    const double t1 = std::min(profile.duration_s(), t0 + kBlockHorizon_s);
-    for (double t = t0; t <= t1 + dt; t += dt) {
-      const Vec3 p = profile.sample(std::min(t, t1)).position_m;
-      if (!here_free && (p - here).norm() < kBlockedSkip_m) continue;
-      if (bare_collision.isFree(p)) continue;
-      char buf[160];
-      std::snprintf(
-          buf, sizeof(buf),
-          "t %.2f s: the map now blocks the trajectory at (%.2f, %.2f, %.2f), %.2f s ahead",
-          sim.now_s(), p.x(), p.y(), p.z(), std::min(t, t1) - t0);
-      options.log.debug(buf);
-      ++ex.blocked_trajectories;
-      return true;
-    }
-    return false;
+    ProfileCheckOptions window;
+    window.from_s = vehicle.profileTime_s();
+    window.horizon_s = kBlockHorizon_s;
+    window.skip_near_start_m = kBlockedSkip_m;
+    const std::optional<ProfileExit> exit =
+        firstProfileExit(bare_collision, vehicle.profile(), vehicle.pose().position_m,
+                         scenario.robot.max_speed_mps, window);
+    if (!exit) return false;
+    char buf[160];
+    std::snprintf(buf, sizeof(buf),
+                  "t %.2f s: the map now blocks the trajectory at (%.2f, %.2f, %.2f), %.2f s ahead",
+                  sim.now_s(), exit->position_m.x(), exit->position_m.y(), exit->position_m.z(),
+                  exit->time_s - window.from_s);
+    options.log.debug(buf);
+    ++ex.blocked_trajectories;
+    return true;
   };
 
   DepthImage first = sim.captureNow();

@@ -16,6 +16,7 @@
 #include "dep/planners/motion_checks.h"
 #include "dep/planning/collision_checker.h"
 #include "dep/planning/obstacle_predictor.h"
+#include "dep/planning/profile_check.h"
 
 namespace dep {
 namespace {
@@ -686,6 +687,26 @@ void DepPlanner::updateGains(const ShortestPathTree& tree, double now_s,
   }
 }
 
+std::optional<PlanningResult> DepPlanner::stepOff(const PlanningRequest& request, const char* why) {
+  const std::optional<Vec3> out = unstick(request);
+  if (!out) return std::nullopt;
+  PlanningResult r;
+  r.status = PlanningStatus::kTrajectory;
+  r.trajectory.waypoints = {request.current, Pose{*out, request.current.yaw_rad}};
+  r.trajectory.expected_time_s = estimateTrajectoryTime_s(
+      request.current, {r.trajectory.waypoints.back()}, context_.robot, params_.motion);
+  r.message = why;
+  r.stats.emplace_back("unstick", 1.0);
+  ++unsticks_;
+  char line[160];
+  std::snprintf(line, sizeof(line), "dep: %s, to (%.2f, %.2f, %.2f)", why, out->x(), out->y(),
+                out->z());
+  context_.log.debug(line);
+  last_path_m_ = {request.current.position_m, *out};
+  outing_.active = false;
+  return r;
+}
+
 std::optional<Vec3> DepPlanner::unstick(const PlanningRequest& request) const {
   // The robot stands where no node can be reached even with the bare box: typically over a wall
   // or fence whose top it saw edge-on on the way in and now sees as occupied. It steps to a spot
@@ -839,42 +860,22 @@ DepPlanner::Candidate DepPlanner::makeCandidate(const ShortestPathTree& tree, No
   return c;
 }
 
-TrajectoryProfile DepPlanner::flownProfile(const std::vector<Pose>& waypoints,
-                                           const PlanningRequest& request) const {
-  // What the vehicle will fly from its current state (waypoints.front() is the robot itself);
-  // a single waypoint is staying put (braking if moving).
-  MotionState start;
-  start.position_m = request.current.position_m;
-  start.velocity_mps = request.velocity_mps;
-  start.yaw_rad = request.current.yaw_rad;
-  const std::vector<Pose> rest(waypoints.begin() + 1, waypoints.end());
-  return rest.empty()
-             ? TrajectoryProfile::brake(context_.robot, params_.motion, start)
-             : TrajectoryProfile::fromWaypoints(context_.robot, params_.motion, start, rest);
-}
-
 bool DepPlanner::threatened(const std::vector<Pose>& waypoints,
                             const PlanningRequest& request) const {
-  const Vec3 start = request.current.position_m;
-  const TrajectoryProfile profile = flownProfile(waypoints, request);
+  const TrajectoryProfile profile = flownProfile(context_, params_.motion, request, waypoints);
   // The vehicle flies the blended profile, not the polyline: in flight it first turns from its
-  // current direction onto the path, which no segment check covered. Sample it (at most 5 cm
-  // apart) against the bare robot box, skipping the robot's own surroundings if the robot
-  // itself does not fit there (its voxels may not be known free yet).
-  const bool start_free = tight_->isFree(start);
-  const double dt = 0.05 / context_.robot.max_speed_mps;
-  for (double t = 0.0; t <= profile.duration_s() + dt; t += dt) {
-    const Vec3 p = profile.sample(t).position_m;
-    if (!start_free && (p - start).norm() < 0.3) continue;
-    if (!tight_->isFree(p)) {
-      char line[160];
-      std::snprintf(line, sizeof(line),
-                    "dep: flown profile leaves free space at t = %.2f s, (%.2f, %.2f, %.2f); path "
-                    "rejected",
-                    t, p.x(), p.y(), p.z());
-      context_.log.debug(line);
-      return true;
-    }
+  // current direction onto the path, which no segment check covered. It is checked against the
+  // bare robot box, skipping the robot's own surroundings if the robot itself does not fit there
+  // (its voxels may not be known free yet).
+  if (const std::optional<ProfileExit> exit = firstProfileExit(
+          *tight_, profile, request.current.position_m, context_.robot.max_speed_mps)) {
+    char line[160];
+    std::snprintf(line, sizeof(line),
+                  "dep: flown profile leaves free space at t = %.2f s, (%.2f, %.2f, %.2f); path "
+                  "rejected",
+                  exit->time_s, exit->position_m.x(), exit->position_m.y(), exit->position_m.z());
+    context_.log.debug(line);
+    return true;
   }
   const ObstaclePredictor* obstacles = context_.obstacles;
   if (obstacles == nullptr || obstacles->obstacles().empty()) return false;
@@ -1097,22 +1098,9 @@ PlanningResult DepPlanner::explore(const PlanningRequest& request,
   if (tree.size() == 0) {
     if (roadmap_.nodeCount() != 0 && unsticks_ < kMaxUnsticks &&
         sources(request.current.position_m, request.time_s, true, false).empty()) {
-      if (std::optional<Vec3> out = unstick(request)) {
-        r.status = PlanningStatus::kTrajectory;
-        r.trajectory.waypoints = {request.current, Pose{*out, request.current.yaw_rad}};
-        r.trajectory.expected_time_s = estimateTrajectoryTime_s(
-            request.current, {r.trajectory.waypoints.back()}, context_.robot, params_.motion);
-        r.message = "stepped off a spot no roadmap node can be reached from";
-        r.stats.emplace_back("unstick", 1.0);
-        ++unsticks_;
-        char line[120];
-        std::snprintf(line, sizeof(line), "dep: no node reachable; stepping to (%.2f, %.2f, %.2f)",
-                      out->x(), out->y(), out->z());
-        context_.log.debug(line);
-        last_path_m_ = {request.current.position_m, *out};
-        outing_.active = false;
-        return r;
-      }
+      if (std::optional<PlanningResult> step =
+              stepOff(request, "stepped off a spot no roadmap node can be reached from"))
+        return *step;
     }
     r.status =
         roadmap_.nodeCount() == 0 ? PlanningStatus::kNoProgress : PlanningStatus::kNoSafePath;
@@ -1237,7 +1225,7 @@ DepPlanner::EscapeScore DepPlanner::escapeScore(const std::vector<Pose>& waypoin
   // escape may fly where the camera does not look).
   EscapeScore score;
   const Vec3 start = request.current.position_m;
-  const TrajectoryProfile profile = flownProfile(waypoints, request);
+  const TrajectoryProfile profile = flownProfile(context_, params_.motion, request, waypoints);
   const Vec3 bare = context_.collision->halfExtent_m();
   const Vec3 half = bare + params_.threat.marginVector();
   const double safe = params_.threat.margin_m + params_.evade.safe_gap_m;

@@ -117,6 +117,9 @@ class DepPlanner final : public ExplorationPlanner {
   int bridge(const ShortestPathTree& tree);
   // A short step to where the bare box fits, when no node can be reached (see docs/dep-planner.md).
   [[nodiscard]] std::optional<Vec3> unstick(const PlanningRequest& request) const;
+  /// A trajectory to unstick()'s spot (counted against kMaxUnsticks), or nothing if there is none.
+  [[nodiscard]] std::optional<PlanningResult> stepOff(const PlanningRequest& request,
+                                                      const char* why);
   int sampleStage(const Aabb& region, const TerminationCondition& stop, std::vector<NodeId>& added);
   int gapFill(const Aabb& local, std::vector<NodeId>& added);
   // Over-head nodes wherever the layer just over people's heads is free (see headFill).
@@ -140,8 +143,6 @@ class DepPlanner final : public ExplorationPlanner {
   /// not free (bare box), or a conflict with a tracked obstacle's predicted motion.
   [[nodiscard]] bool threatened(const std::vector<Pose>& waypoints,
                                 const PlanningRequest& request) const;
-  [[nodiscard]] TrajectoryProfile flownProfile(const std::vector<Pose>& waypoints,
-                                               const PlanningRequest& request) const;
   PlanningResult explore(const PlanningRequest& request, const TerminationCondition& stop);
   PlanningResult replan(const PlanningRequest& request);
   PlanningResult evade(const PlanningRequest& request, const ShortestPathTree& tree);
