@@ -384,6 +384,49 @@ TEST(DepPlanner, StepsOffASpotNoNodeCanBeReachedFrom) {
   EXPECT_EQ(planner.plan(requestAt(goal, 0.0, 4.0), {}).status, PlanningStatus::kNoSafePath);
 }
 
+TEST(DepPlanner, StepsOffASpotEveryPathFailsFrom) {
+  // Nodes can be reached from the robot (the start connections trust the centre line near it),
+  // but the flown profile of every path leaves known free space within its first centimetres:
+  // here the robot still moves at full speed towards a slab of voxels not known free just ahead
+  // of its box, and any trajectory carries it into them while it brakes. No prefix of a path can
+  // help, and planning again from the same spot fails the same way, so the planner steps off to
+  // where the bare box fits, as it does where no node can be reached.
+  World w({Vec3(3, 4, 1.2)});
+  DepPlanner planner(noRefine());
+  planner.setup(w.context);
+  ASSERT_EQ(planner.plan(requestAt(Vec3(3, 4, 1.2)), {}).status, PlanningStatus::kTrajectory);
+  const Vec3 robot(2.98, 4.0, 1.2);  // the box's +x face 2 cm short of the voxel face x = 3.2
+  const VoxelLattice& lat = w.map.lattice();
+  const VoxelBlockRange slab =
+      VoxelBlockRange::covering(lat, Aabb{Vec3(3.25, 3.55, 0.75), Vec3(3.35, 4.45, 1.65)});
+  for (std::int64_t k = 0; k < slab.count(); ++k)
+    ASSERT_TRUE(w.map.setState(slab.fromLinear(k), VoxelState::kUnknown));
+  w.esdf->recompute(w.map);
+  const Vec3 half = 0.5 * RobotParams{}.size_m;
+  const auto boxTouchesSlab = [&](const Vec3& p) {
+    const VoxelBlockRange box = VoxelBlockRange::covering(lat, Aabb{p - half, p + half});
+    for (std::int64_t k = 0; k < box.count(); ++k)
+      if (slab.contains(box.fromLinear(k))) return true;
+    return false;
+  };
+  ASSERT_FALSE(boxTouchesSlab(robot));
+  PlanningRequest moving = requestAt(robot, 0.0, 1.0);
+  moving.velocity_mps = Vec3(RobotParams{}.max_speed_mps, 0, 0);
+  const PlanningResult step = planner.plan(moving, {});
+  ASSERT_EQ(step.status, PlanningStatus::kTrajectory) << step.message;
+  EXPECT_NE(step.message.find("every candidate path's flown profile"), std::string::npos)
+      << step.message;
+  ASSERT_EQ(step.trajectory.waypoints.size(), 2u);
+  const Vec3 out = step.trajectory.waypoints.back().position_m;
+  EXPECT_FALSE(boxTouchesSlab(out));
+  EXPECT_LE((out - robot).norm(), 1.0 + 1e-9);
+  // Held there, it tries twice more, then reports the failure.
+  EXPECT_EQ(planner.plan(moving, {}).status, PlanningStatus::kTrajectory);
+  EXPECT_EQ(planner.plan(moving, {}).status, PlanningStatus::kTrajectory);
+  const PlanningResult last = planner.plan(moving, {});
+  EXPECT_EQ(last.status, PlanningStatus::kNoSafePath);
+  EXPECT_EQ(last.message, "every candidate path's flown profile leaves known free space");
+}
 TEST(DepPlanner, GoalsKeepRoomAboveAFenceTop) {
   // An occupied voxel just below a goal's margin-grown box (a fence top): the box itself is free,
   // but within goal_vertical_extra_m of it, so the node is no goal any more; with the rule off

@@ -1171,6 +1171,15 @@ PlanningResult DepPlanner::explore(const PlanningRequest& request,
                          " of " + std::to_string(candidates.front().waypoints.size() - 1));
       return finish(request, std::move(best), false);
     }
+    // Every path fails from its very start: the robot stands in a pocket where even the first
+    // centimetres graze a voxel not known free (the start connections check only the centre line
+    // near the robot, the flown profile the whole box). Planning again from the same spot fails
+    // the same way, so step to where the box is clear.
+    if (unsticks_ < kMaxUnsticks) {
+      if (std::optional<PlanningResult> step = stepOff(
+              request, "stepped off a spot every candidate path's flown profile fails from"))
+        return *step;
+    }
     r.status = PlanningStatus::kNoSafePath;
     r.message = "every candidate path's flown profile leaves known free space";
     return r;
