@@ -427,6 +427,7 @@ TEST(DepPlanner, StepsOffASpotEveryPathFailsFrom) {
   EXPECT_EQ(last.status, PlanningStatus::kNoSafePath);
   EXPECT_EQ(last.message, "every candidate path's flown profile leaves known free space");
 }
+
 TEST(DepPlanner, GoalsKeepRoomAboveAFenceTop) {
   // An occupied voxel just below a goal's margin-grown box (a fence top): the box itself is free,
   // but within goal_vertical_extra_m of it, so the node is no goal any more; with the rule off

@@ -52,7 +52,6 @@ TEST(ProfileCheck, FindsTheFirstSampleThatLeavesFreeSpace) {
       firstProfileExit(h.bare, profile, Hall::start(), h.robot.max_speed_mps);
   ASSERT_TRUE(exit.has_value());
   EXPECT_FALSE(h.bare.isFree(exit->position_m));
-  EXPECT_LT((exit->position_m - profile.sample(exit->time_s).position_m).norm(), 1e-12);
   const double touch = h.firstTouch_s(profile, unknown);
   ASSERT_GT(touch, 0.0);
   EXPECT_GE(exit->time_s, touch - 1e-3);

@@ -688,6 +688,7 @@ void DepPlanner::updateGains(const ShortestPathTree& tree, double now_s,
 }
 
 std::optional<PlanningResult> DepPlanner::stepOff(const PlanningRequest& request, const char* why) {
+  if (unsticks_ >= kMaxUnsticks) return std::nullopt;
   const std::optional<Vec3> out = unstick(request);
   if (!out) return std::nullopt;
   PlanningResult r;
@@ -1096,6 +1097,7 @@ PlanningResult DepPlanner::explore(const PlanningRequest& request,
     }
   }
   if (tree.size() == 0) {
+    // The limit is stepOff's; checked first here only to skip the search.
     if (roadmap_.nodeCount() != 0 && unsticks_ < kMaxUnsticks &&
         sources(request.current.position_m, request.time_s, true, false).empty()) {
       if (std::optional<PlanningResult> step =
@@ -1175,11 +1177,9 @@ PlanningResult DepPlanner::explore(const PlanningRequest& request,
     // centimetres graze a voxel not known free (the start connections check only the centre line
     // near the robot, the flown profile the whole box). Planning again from the same spot fails
     // the same way, so step to where the box is clear.
-    if (unsticks_ < kMaxUnsticks) {
-      if (std::optional<PlanningResult> step = stepOff(
-              request, "stepped off a spot every candidate path's flown profile fails from"))
-        return *step;
-    }
+    if (std::optional<PlanningResult> step =
+            stepOff(request, "stepped off a spot every candidate path's flown profile fails from"))
+      return *step;
     r.status = PlanningStatus::kNoSafePath;
     r.message = "every candidate path's flown profile leaves known free space";
     return r;

@@ -117,7 +117,8 @@ class DepPlanner final : public ExplorationPlanner {
   int bridge(const ShortestPathTree& tree);
   // A short step to where the bare box fits, when no node can be reached (see docs/dep-planner.md).
   [[nodiscard]] std::optional<Vec3> unstick(const PlanningRequest& request) const;
-  /// A trajectory to unstick()'s spot (counted against kMaxUnsticks), or nothing if there is none.
+  /// A trajectory to unstick()'s spot, counted against kMaxUnsticks; nothing if there is no such
+  /// spot or the limit is reached.
   [[nodiscard]] std::optional<PlanningResult> stepOff(const PlanningRequest& request,
                                                       const char* why);
   int sampleStage(const Aabb& region, const TerminationCondition& stop, std::vector<NodeId>& added);
