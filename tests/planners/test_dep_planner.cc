@@ -241,6 +241,66 @@ TEST(DepPlanner, TheClosedCensusEndsARunOnlyWhereWhatItSealedOffIsDark) {
   EXPECT_EQ(seen.status, PlanningStatus::kTrajectory) << seen.message;
 }
 
+TEST(DepPlanner, SmallGoalsAreTakenWhileTheCensusSaysMuchIsUnseen) {
+  // The hall is known but for a 4 x 5 x 1.6 m block of open space away from the walls, which the
+  // robot sees into. min_goal_gain is set above every node's gain, so the gain rule alone would
+  // end the run; both censuses say about a tenth of the reachable space is unseen, so goals down
+  // to unseen_goal_factor * min_goal_gain are taken.
+  const auto plan = [](const std::function<void(DepParams&, double)>& set, double* estimate) {
+    World w({Vec3(3, 4, 1.5)}, 100.0);
+    const VoxelIndex lo = w.map.lattice().indexOf(Vec3(7.1, 1.5, 0.9));
+    for (int x = 0; x < 20; ++x)
+      for (int y = 0; y < 25; ++y)
+        for (int z = 0; z < 8; ++z) {
+          const VoxelIndex v = lo + VoxelIndex(x, y, z);
+          if (w.map.state(v) == VoxelState::kFree) w.map.setState(v, VoxelState::kUnknown);
+        }
+    w.esdf->recompute(w.map);
+    CensusOptions options;
+    options.close_unknown_voxels = DepParams{}.census_close_voxels;
+    options.report_sealed = true;  // also floods the open census
+    const ReachableCensus census =
+        censusReachable(w.map, Vec3(3, 4, 1.5), 0.5 * RobotParams{}.size_m, options);
+    if (estimate != nullptr) *estimate = census.knownFraction();
+    EXPECT_GT(census.knownFraction(), 0.82);
+    EXPECT_LT(census.knownFraction(), 0.95);
+    EXPECT_GE(census.openKnownFraction(), census.knownFraction() - 0.01);
+    DepParams p = noRefine();
+    p.min_goal_gain = 1.0;
+    set(p, census.knownFraction());
+    DepPlanner planner(p);
+    planner.setup(w.context);
+    return planner.plan(requestAt(Vec3(3, 4, 1.5)), {});
+  };
+  const auto stat = [](const PlanningResult& r, const std::string& name) {
+    for (const auto& [key, value] : r.stats)
+      if (key == name) return value;
+    return -1.0;
+  };
+  double estimate = 0.0;
+  const PlanningResult first = plan([](DepParams&, double) {}, &estimate);
+  ASSERT_EQ(first.status, PlanningStatus::kTrajectory) << first.message;
+  const double max_gain = stat(first, "max_gain");
+  ASSERT_GT(max_gain, 100.0);
+  EXPECT_EQ(stat(first, "unseen_goals"), 0.0);
+  const auto above = [&](double factor, double known_min, double known_max) {
+    return [=](DepParams& p, double) {
+      p.min_goal_gain = 1.25 * max_gain;
+      p.unseen_goal_factor = factor;
+      p.unseen_known_min = known_min;
+      p.unseen_known_max = known_max;
+    };
+  };
+  const PlanningResult small = plan(above(0.5, 0.82, 0.95), nullptr);
+  EXPECT_EQ(small.status, PlanningStatus::kTrajectory) << small.message;
+  EXPECT_EQ(stat(small, "unseen_goals"), 1.0);
+  // Off, an estimate already past the upper bound, or one so low the census may leak: the gain
+  // rule ends the run.
+  EXPECT_EQ(plan(above(1.0, 0.82, 0.95), nullptr).status, PlanningStatus::kComplete);
+  EXPECT_EQ(plan(above(0.5, 0.5, estimate - 0.01), nullptr).status, PlanningStatus::kComplete);
+  EXPECT_EQ(plan(above(0.5, estimate + 0.01, 0.99), nullptr).status, PlanningStatus::kComplete);
+}
+
 // Completion after 3 iterations without a new node; every node with any gain is a goal.
 DepParams terminatesAfterThree() {
   DepParams p = noRefine();

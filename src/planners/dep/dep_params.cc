@@ -52,6 +52,10 @@ void visit(DepParams& p, const FieldVisitor& v) {
   v.real("complete_known_fraction", p.complete_known_fraction);
   v.integer("census_close_voxels", p.census_close_voxels);
   v.real("census_dark_fraction", p.census_dark_fraction);
+  v.real("unseen_goal_factor", p.unseen_goal_factor);
+  v.real("unseen_known_min", p.unseen_known_min);
+  v.real("unseen_known_max", p.unseen_known_max);
+  v.real("unseen_open_gap", p.unseen_open_gap);
   v.real("goal_vertical_extra_m", p.goal_vertical_extra_m);
   v.flag("refine", p.refine);
   v.real("optimizer.weight_time", p.optimizer.weight_time);
@@ -155,6 +159,17 @@ void DepParams::validate(const std::string& prefix) const {
   if (!(census_dark_fraction >= 0.0 && census_dark_fraction <= 1.0))
     throw ConfigError(f + "census_dark_fraction",
                       "must be in [0, 1], got " + text(census_dark_fraction));
+  requireFinite(unseen_goal_factor, f + "unseen_goal_factor");
+  if (!(unseen_goal_factor > 0.0 && unseen_goal_factor <= 1.0))
+    throw ConfigError(f + "unseen_goal_factor",
+                      "must be in (0, 1], got " + text(unseen_goal_factor));
+  for (const auto& [value, name] : {std::pair{unseen_known_min, "unseen_known_min"},
+                                    std::pair{unseen_known_max, "unseen_known_max"},
+                                    std::pair{unseen_open_gap, "unseen_open_gap"}}) {
+    requireFinite(value, f + name);
+    if (!(value >= 0.0 && value <= 1.0))
+      throw ConfigError(f + name, "must be in [0, 1], got " + text(value));
+  }
   if (census_close_voxels < 0 || census_close_voxels > 10)
     throw ConfigError(f + "census_close_voxels",
                       "must be in [0, 10], got " + std::to_string(census_close_voxels));

@@ -99,6 +99,7 @@ void DepPlanner::clear() {
   iterations_without_new_nodes_ = 0;
   outing_ = {};
   low_yield_goals_ = 0;
+  goal_floor_ = params_.min_goal_gain;
   unsticks_ = 0;
   last_explore_s_ = -1e300;
   flew_since_last_plan_ = true;
@@ -924,6 +925,7 @@ PlanningResult DepPlanner::finish(const PlanningRequest& request, Candidate best
   r.stats.emplace_back("path_gain", best.gain);
   r.stats.emplace_back("tight_search", stats_.tight ? 1.0 : 0.0);
   r.stats.emplace_back("low_yield", stats_.low_yield ? 1.0 : 0.0);
+  r.stats.emplace_back("unseen_goals", stats_.unseen_goals ? 1.0 : 0.0);
   // A trajectory to a goal (a replan's too) is an outing for the low-yield rule; an escape is not.
   outing_.active = goal;
   if (goal) {
@@ -1111,7 +1113,25 @@ PlanningResult DepPlanner::explore(const PlanningRequest& request,
   }
   for (const RoadmapNode& n : roadmap_.nodes()) stats_.reachable += tree.reachable(n.id) ? 1 : 0;
   stats_.max_gain = max_gain;
-  if (max_gain < params_.min_goal_gain) {
+  // The gain rule would end the run; if both censuses say a tenth of the reachable space is still
+  // unseen, smaller goals are worth a trip (a passage seen end-on promises little to any node).
+  goal_floor_ = params_.min_goal_gain;
+  if (max_gain < params_.min_goal_gain && census.valid &&
+      census.knownFraction() >= params_.unseen_known_min &&
+      census.knownFraction() < params_.unseen_known_max &&
+      census.openKnownFraction() >= census.knownFraction() - params_.unseen_open_gap) {
+    goal_floor_ = params_.unseen_goal_factor * params_.min_goal_gain;
+    // The update rule refreshes stale gains only down to min_goal_gain; refresh the rest that
+    // may now be goals, so that none is chosen on an old gain.
+    for (const RoadmapNode& n : roadmap_.nodes()) {
+      if (tree.reachable(n.id) && n.needs_update && !zeroed(n.id) && n.gain >= goal_floor_)
+        evaluate(n.id, request.time_s);
+    }
+    max_gain = reachableMaxGain(tree);
+    stats_.max_gain = max_gain;
+    stats_.unseen_goals = max_gain >= goal_floor_;
+  }
+  if (max_gain < goal_floor_) {
     r.status = PlanningStatus::kComplete;
     r.message = "no reachable node has a gain of at least min_goal_gain";
     return r;
@@ -1123,7 +1143,7 @@ PlanningResult DepPlanner::explore(const PlanningRequest& request,
     return r;
   }
   // 4. Candidates (Eq. 2) and their scores (Eq. 3).
-  const double threshold = std::max(params_.lambda0 * max_gain, params_.min_goal_gain);
+  const double threshold = std::max(params_.lambda0 * max_gain, goal_floor_);
   std::vector<Candidate> candidates;
   last_candidates_.clear();
   for (const RoadmapNode& n : roadmap_.nodes()) {
@@ -1204,8 +1224,8 @@ PlanningResult DepPlanner::replan(const PlanningRequest& request) {
     if (tree.reachable(n.id) && n.gain > max_gain && goalAllowed(n.id)) max_gain = n.gain;
   }
   std::vector<Candidate> candidates;
-  if (max_gain >= params_.min_goal_gain) {
-    const double threshold = std::max(params_.lambda_replan * max_gain, params_.min_goal_gain);
+  if (max_gain >= goal_floor_) {
+    const double threshold = std::max(params_.lambda_replan * max_gain, goal_floor_);
     for (const RoadmapNode& n : roadmap_.nodes()) {
       if (!tree.reachable(n.id) || n.gain < threshold || !goalAllowed(n.id)) continue;
       candidates.push_back(makeCandidate(tree, n.id, request.current));

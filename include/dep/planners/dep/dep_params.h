@@ -136,6 +136,19 @@ struct DepParams {
   /// grid rule cut off is known free (dark: space no ray has entered, the inside of a solid); in
   /// [0, 1], default 0.01. Otherwise only the open census counts (docs/dep-planner.md).
   double census_dark_fraction = 0.01;
+  /// Where the gain rule would end the run while the census says a tenth of the reachable space
+  /// is still unseen, goals down to unseen_goal_factor * min_goal_gain are taken (not in the
+  /// paper; docs/dep-planner.md): a passage seen only end-on through its mouth, or a room seen
+  /// through a door, promises little to any node. The closed-census estimate must lie in
+  /// [unseen_known_min, unseen_known_max) and the open census must confirm it (at most
+  /// unseen_open_gap below). Below unseen_known_min the census is taken to leak (a flood through
+  /// an unseen patch into the inside of a solid, as in the auditorium's tiers: 0.77-0.80 there
+  /// at 99 % coverage) rather than to count real space. unseen_goal_factor in (0, 1] (1 turns it
+  /// off), default 0.5; the bounds and the gap in [0, 1], defaults 0.82, 0.95 and 0.03.
+  double unseen_goal_factor = 0.5;
+  double unseen_known_min = 0.82;
+  double unseen_known_max = 0.95;
+  double unseen_open_gap = 0.03;
   /// A goal needs this much room beyond the safety margin above and below the bare robot box,
   /// free of occupied voxels (as CollisionParams::vertical_extra_m, for goals only; sideways the
   /// bare box is enough) [m], default 0.1; 0 turns it off. A goal just over a wall or fence top

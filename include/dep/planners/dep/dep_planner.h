@@ -34,6 +34,7 @@ struct DepIterationStats {
   bool refined = false;          ///< the ESDF refinement ran and improved the path
   bool tight = false;            ///< the path needs the bare robot box (no safety margin) somewhere
   bool low_yield = false;        ///< the trajectory just finished fell short (the low-yield rule)
+  bool unseen_goals = false;     ///< goals below min_goal_gain taken: much is unseen (census)
   bool judged = false;           ///< the trajectory just finished was judged (reached its goal)
   double outing_gain = 0.0;      ///< the path gain it was chosen for
   double outing_revealed = 0.0;  ///< voxels it made known
@@ -198,6 +199,9 @@ class DepPlanner final : public ExplorationPlanner {
   };
   Outing outing_;
   int low_yield_goals_ = 0;
+  // Goals need at least this gain: min_goal_gain, or less when the census says much is unseen
+  // (set by every exploration iteration, used by the replans that follow).
+  double goal_floor_ = 0.0;
   bool flew_since_last_plan_ = true;  // a trajectory was returned since the last plan()
   DepIterationStats stats_;
   // Steps off unreachable spots since the last trajectory to a goal (see unstick); a few in a row
