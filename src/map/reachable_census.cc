@@ -175,7 +175,9 @@ ReachableCensus censusReachable(const OccupancyMap& map, const Vec3& robot_m,
 ReachableCensus censusReachable(const OccupancyMap& map, const Vec3& robot_m,
                                 const Vec3& box_half_m, CensusScratch& scratch,
                                 const CensusOptions& options) {
-  const bool narrowed = options.close_unknown_voxels > 0 || options.box_inside_grid;
+  // Only the closing is a guess; the grid rule is the collision checker's own (no robot box
+  // leaves the grid), so the open census keeps it.
+  const bool narrowed = options.close_unknown_voxels > 0;
   if (!options.report_sealed || !narrowed) {
     ReachableCensus c = regionOf(map, robot_m, box_half_m, scratch, options);
     if (options.report_sealed) {
@@ -186,14 +188,13 @@ ReachableCensus censusReachable(const OccupancyMap& map, const Vec3& robot_m,
   }
   CensusOptions open = options;
   open.close_unknown_voxels = 0;
-  open.box_inside_grid = false;
   const ReachableCensus wide = regionOf(map, robot_m, box_half_m, scratch, open);
   scratch.open.swap(scratch.mask);
   ReachableCensus c = regionOf(map, robot_m, box_half_m, scratch, options);
   if (!wide.valid || !c.valid) return c;
   c.open_region = wide.region;
   c.open_unknown = wide.unknown;
-  // What the narrowing cut off: in the open region, not in this one.
+  // What the closing cut off: in the open region, not in this one.
   const VoxelBlockRange& range = map.range();
   const std::uint8_t* s = map.stateData();
   constexpr auto kFree = static_cast<std::uint8_t>(VoxelState::kFree);

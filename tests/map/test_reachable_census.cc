@@ -138,13 +138,14 @@ TEST(ReachableCensus, MatchesADirectFloodOnRandomMaps) {
     EXPECT_EQ(got.reached, want.reached) << trial;
     EXPECT_EQ(got.region, want.region) << trial;
     EXPECT_EQ(got.unknown, want.unknown) << trial;
-    // What the closing and the grid rule cut off: the open region's voxels outside this one.
+    // What the closing cut off: the open region's voxels (no closing, the same grid rule)
+    // outside this one.
     CensusOptions reporting = options;
     reporting.report_sealed = true;
     const ReachableCensus both = censusReachable(map, robot, half, reporting);
     std::set<std::array<int, 3>> open_set, narrow_set;
     const ReachableCensus open =
-        reachableOracle(map, robot, half, CensusOptions{0, false}, &open_set);
+        reachableOracle(map, robot, half, CensusOptions{0, options.box_inside_grid}, &open_set);
     (void)reachableOracle(map, robot, half, options, &narrow_set);
     EXPECT_EQ(both.region, want.region) << trial;
     EXPECT_EQ(both.open_region, open.region) << trial;

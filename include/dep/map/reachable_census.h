@@ -24,9 +24,9 @@ struct ReachableCensus {
   std::int64_t region = 0;   ///< voxels of the grown region
   std::int64_t unknown = 0;  ///< its unknown voxels
   std::int64_t reached = 0;  ///< voxels the box centre reached
-  /// With CensusOptions::report_sealed: the region the census has without the closing and the
-  /// grid rule (the open region), its unknown voxels, the voxels of it this region leaves out
-  /// and how many of those are known free.
+  /// With CensusOptions::report_sealed: the region the census has without the closing (the open
+  /// region; the grid rule applies to both), its unknown voxels, the voxels of it this region
+  /// leaves out and how many of those are known free.
   std::int64_t open_region = 0;
   std::int64_t open_unknown = 0;
   std::int64_t sealed = 0;
@@ -56,8 +56,9 @@ struct CensusOptions {
   /// The box must lie inside the grid, as the planners' collision checker requires; otherwise a
   /// box half below the floor's voxel layer would slip under walls.
   bool box_inside_grid = true;
-  /// Also take the census without the closing and the grid rule, and report what they cut off
-  /// (ReachableCensus::sealed, sealed_free). Doubles the cost.
+  /// Also take the census without the closing, and report what the closing cut off
+  /// (ReachableCensus::sealed, sealed_free). Doubles the cost. The grid rule is not a guess (no
+  /// robot box leaves the grid), so the open census keeps box_inside_grid.
   bool report_sealed = false;
 };
 

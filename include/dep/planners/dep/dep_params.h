@@ -132,8 +132,8 @@ struct DepParams {
   /// a wall no more than two voxels across then does not open the inside of a solid to the
   /// estimate (docs/dep-planner.md).
   int census_close_voxels = 1;
-  /// The closed census may end a run only if at most this fraction of what the closing and the
-  /// grid rule cut off is known free (dark: space no ray has entered, the inside of a solid); in
+  /// The closed census may end a run only if at most this fraction of what the closing cut off
+  /// is known free (dark: space no ray has entered, the inside of a solid); in
   /// [0, 1], default 0.01. Otherwise only the open census counts (docs/dep-planner.md).
   double census_dark_fraction = 0.01;
   /// Where the gain rule would end the run while the census says a tenth of the reachable space
