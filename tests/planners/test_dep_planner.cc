@@ -246,7 +246,7 @@ TEST(DepPlanner, SmallGoalsAreTakenWhileTheCensusSaysMuchIsUnseen) {
   // robot sees into. min_goal_gain is set above every node's gain, so the gain rule alone would
   // end the run; both censuses say about a tenth of the reachable space is unseen, so goals down
   // to unseen_goal_factor * min_goal_gain are taken.
-  const auto plan = [](const std::function<void(DepParams&, double)>& set, double* estimate) {
+  const auto plan = [](const std::function<void(DepParams&)>& set, double* estimate) {
     World w({Vec3(3, 4, 1.5)}, 100.0);
     const VoxelIndex lo = w.map.lattice().indexOf(Vec3(7.1, 1.5, 0.9));
     for (int x = 0; x < 20; ++x)
@@ -267,7 +267,7 @@ TEST(DepPlanner, SmallGoalsAreTakenWhileTheCensusSaysMuchIsUnseen) {
     EXPECT_GE(census.openKnownFraction(), census.knownFraction() - 0.01);
     DepParams p = noRefine();
     p.min_goal_gain = 1.0;
-    set(p, census.knownFraction());
+    set(p);
     DepPlanner planner(p);
     planner.setup(w.context);
     return planner.plan(requestAt(Vec3(3, 4, 1.5)), {});
@@ -278,13 +278,13 @@ TEST(DepPlanner, SmallGoalsAreTakenWhileTheCensusSaysMuchIsUnseen) {
     return -1.0;
   };
   double estimate = 0.0;
-  const PlanningResult first = plan([](DepParams&, double) {}, &estimate);
+  const PlanningResult first = plan([](DepParams&) {}, &estimate);
   ASSERT_EQ(first.status, PlanningStatus::kTrajectory) << first.message;
   const double max_gain = stat(first, "max_gain");
   ASSERT_GT(max_gain, 100.0);
   EXPECT_EQ(stat(first, "unseen_goals"), 0.0);
   const auto above = [&](double factor, double known_min, double known_max) {
-    return [=](DepParams& p, double) {
+    return [=](DepParams& p) {
       p.min_goal_gain = 1.25 * max_gain;
       p.unseen_goal_factor = factor;
       p.unseen_known_min = known_min;
@@ -296,9 +296,20 @@ TEST(DepPlanner, SmallGoalsAreTakenWhileTheCensusSaysMuchIsUnseen) {
   EXPECT_EQ(stat(small, "unseen_goals"), 1.0);
   // Off, an estimate already past the upper bound, or one so low the census may leak: the gain
   // rule ends the run.
-  EXPECT_EQ(plan(above(1.0, 0.82, 0.95), nullptr).status, PlanningStatus::kComplete);
+  const PlanningResult off = plan(above(1.0, 0.82, 0.95), nullptr);
+  EXPECT_EQ(off.status, PlanningStatus::kComplete);
+  EXPECT_EQ(off.message, "no reachable node has a gain of at least min_goal_gain");
   EXPECT_EQ(plan(above(0.5, 0.5, estimate - 0.01), nullptr).status, PlanningStatus::kComplete);
   EXPECT_EQ(plan(above(0.5, estimate + 0.01, 0.99), nullptr).status, PlanningStatus::kComplete);
+  // Allowed, but nothing reaches even the lowered floor: complete, and the message says which.
+  const PlanningResult none = plan(
+      [&](DepParams& p) {
+        p.min_goal_gain = 2.5 * max_gain;
+        p.unseen_goal_factor = 0.5;
+      },
+      nullptr);
+  EXPECT_EQ(none.status, PlanningStatus::kComplete);
+  EXPECT_NE(none.message.find("unseen_goal_factor"), std::string::npos) << none.message;
 }
 
 // Completion after 3 iterations without a new node; every node with any gain is a goal.
@@ -801,6 +812,12 @@ TEST(DepPlanner, ParamsRoundTripAndErrorsNameTheField) {
     expectRejected("census_dark_fraction", value, "census_dark_fraction");
   for (const char* value : {"-1", "11"})
     expectRejected("census_close_voxels", value, "dep.census_close_voxels");
+  p.unseen_goal_factor = 0.6;
+  EXPECT_DOUBLE_EQ(DepParams::fromParams(p.toParams()).unseen_goal_factor, 0.6);
+  for (const char* value : {"0", "1.5", "nan"})
+    expectRejected("unseen_goal_factor", value, "unseen_goal_factor");
+  for (const char* name : {"unseen_known_min", "unseen_known_max", "unseen_open_gap"})
+    for (const char* value : {"-0.1", "1.5", "nan"}) expectRejected(name, value, name);
 }
 
 }  // namespace

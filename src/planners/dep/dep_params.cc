@@ -159,17 +159,11 @@ void DepParams::validate(const std::string& prefix) const {
   if (!(census_dark_fraction >= 0.0 && census_dark_fraction <= 1.0))
     throw ConfigError(f + "census_dark_fraction",
                       "must be in [0, 1], got " + text(census_dark_fraction));
-  requireFinite(unseen_goal_factor, f + "unseen_goal_factor");
-  if (!(unseen_goal_factor > 0.0 && unseen_goal_factor <= 1.0))
-    throw ConfigError(f + "unseen_goal_factor",
-                      "must be in (0, 1], got " + text(unseen_goal_factor));
-  for (const auto& [value, name] : {std::pair{unseen_known_min, "unseen_known_min"},
-                                    std::pair{unseen_known_max, "unseen_known_max"},
-                                    std::pair{unseen_open_gap, "unseen_open_gap"}}) {
-    requireFinite(value, f + name);
-    if (!(value >= 0.0 && value <= 1.0))
-      throw ConfigError(f + name, "must be in [0, 1], got " + text(value));
-  }
+  requirePositive(unseen_goal_factor, f + "unseen_goal_factor");
+  requireInRange(unseen_goal_factor, 0.0, 1.0, f + "unseen_goal_factor");
+  requireInRange(unseen_known_min, 0.0, 1.0, f + "unseen_known_min");
+  requireInRange(unseen_known_max, 0.0, 1.0, f + "unseen_known_max");
+  requireInRange(unseen_open_gap, 0.0, 1.0, f + "unseen_open_gap");
   if (census_close_voxels < 0 || census_close_voxels > 10)
     throw ConfigError(f + "census_close_voxels",
                       "must be in [0, 10], got " + std::to_string(census_close_voxels));

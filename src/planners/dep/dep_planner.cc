@@ -1133,7 +1133,10 @@ PlanningResult DepPlanner::explore(const PlanningRequest& request,
   }
   if (max_gain < goal_floor_) {
     r.status = PlanningStatus::kComplete;
-    r.message = "no reachable node has a gain of at least min_goal_gain";
+    r.message = goal_floor_ < params_.min_goal_gain
+                    ? "no reachable node has a gain of at least unseen_goal_factor * "
+                      "min_goal_gain (the census says much is unseen)"
+                    : "no reachable node has a gain of at least min_goal_gain";
     return r;
   }
   if (iterations_without_new_nodes_ >= params_.termination_iterations) {
