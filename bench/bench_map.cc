@@ -171,7 +171,8 @@ void BM_EsdfFullRecompute40x30x3(benchmark::State& state) {
 BENCHMARK(BM_EsdfFullRecompute40x30x3)->Unit(benchmark::kMillisecond);
 
 // DEP's stop check runs this once per planning iteration (with open_too: the closed and the
-// open census): 40 x 30 x 3 m is 450,000 voxels, the size of the office scenario's grid.
+// open census; with feet_tops: unknown runs between an occupied voxel and the grid's bottom or
+// top closed too): 40 x 30 x 3 m is 450,000 voxels, the size of the office scenario's grid.
 void BM_ReachableCensus40x30x3(benchmark::State& state) {
   const CameraModel camera{CameraParams{}};
   OccupancyMap map(OccupancyMapParams{}, Aabb(Vec3(0.0, 0.0, 0.0), Vec3(40.0, 30.0, 3.0)));
@@ -179,17 +180,19 @@ void BM_ReachableCensus40x30x3(benchmark::State& state) {
   const Vec3 robot(20.0, 15.0, 1.5);
   const Vec3 half(0.2, 0.2, 0.15);
   CensusScratch scratch;  // as the planner keeps it
-  CensusOptions options;  // the planner's: closing by one voxel, and the open census beside it
+  CensusOptions options;  // closing by one voxel; the planner's adds the rest (args 1, 1)
   options.report_sealed = state.range(0) != 0;
+  options.close_feet = options.close_tops = state.range(1) != 0;
   if (!censusReachable(map, robot, half, scratch, options).valid)
     state.SkipWithError("no free voxel at the robot");
   for (auto _ : state)
     benchmark::DoNotOptimize(censusReachable(map, robot, half, scratch, options));
 }
 BENCHMARK(BM_ReachableCensus40x30x3)
-    ->Arg(0)
-    ->Arg(1)
-    ->ArgName("open_too")
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({1, 1})
+    ->ArgNames({"open_too", "feet_tops"})
     ->Unit(benchmark::kMillisecond);
 
 // Dense vs hashed storage: the same per-frame free-space ray set (rays to each distinct end

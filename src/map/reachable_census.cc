@@ -52,6 +52,38 @@ void dilate(std::vector<std::uint8_t>& mask, std::vector<std::uint8_t>& tmp, con
   pass(nx * g.ny, g.nz, r.z());
 }
 
+// Per column, the first known voxel from the grid's bottom (or top); if it is occupied, the
+// unknown run between it and the grid's end is marked in `blocked` (padded layout).
+void closeColumnEnds(const OccupancyMap& map, const Padded& g, bool from_bottom,
+                     std::vector<std::int32_t>& first, std::vector<std::uint8_t>& blocked) {
+  constexpr auto kUnknown = static_cast<std::uint8_t>(VoxelState::kUnknown);
+  constexpr auto kOccupied = static_cast<std::uint8_t>(VoxelState::kOccupied);
+  const VoxelBlockRange& range = map.range();
+  const std::uint8_t* s = map.stateData();
+  const std::int64_t dx = range.dims.x(), dy = range.dims.y(), dz = range.dims.z();
+  const std::int64_t layer = dx * dy;
+  first.assign(static_cast<std::size_t>(layer), -1);  // steps from the end; -1: none known yet
+  std::int64_t open_columns = layer;
+  for (std::int64_t step = 0; step < dz && open_columns > 0; ++step) {
+    const std::int64_t z = from_bottom ? step : dz - 1 - step;
+    const std::uint8_t* row = s + z * layer;
+    for (std::int64_t i = 0; i < layer; ++i) {
+      std::int32_t& f = first[static_cast<std::size_t>(i)];
+      if (f >= 0 || row[i] == kUnknown) continue;
+      f = row[i] == kOccupied ? static_cast<std::int32_t>(step) : 0;
+      --open_columns;
+    }
+  }
+  for (std::int64_t y = 0; y < dy; ++y)
+    for (std::int64_t x = 0; x < dx; ++x) {
+      const std::int32_t run = first[static_cast<std::size_t>(y * dx + x)];
+      for (std::int64_t step = 0; step < run; ++step) {
+        const std::int64_t z = from_bottom ? step : dz - 1 - step;
+        blocked[static_cast<std::size_t>(g.at(x + 1, y + 1, z + 1))] = 1;
+      }
+    }
+}
+
 // The census proper; leaves the grown region in scratch.mask (padded layout, 1 = in it).
 ReachableCensus regionOf(const OccupancyMap& map, const Vec3& robot_m, const Vec3& box_half_m,
                          CensusScratch& scratch, const CensusOptions& options) {
@@ -89,6 +121,10 @@ ReachableCensus regionOf(const OccupancyMap& map, const Vec3& robot_m, const Vec
           if (s[k] == kFree) out[x] = 0;  // only unknown voxels are closed
       }
   }
+  if (options.close_feet)
+    closeColumnEnds(map, g, /*from_bottom=*/true, scratch.first_known, blocked);
+  if (options.close_tops)
+    closeColumnEnds(map, g, /*from_bottom=*/false, scratch.first_known, blocked);
   // The padding walls the flood in. Set before the box dilation, it also keeps the box inside
   // the grid; cleared, it leaves the grid's edge open (the closing above may have marked it).
   const auto setPadding = [&](std::uint8_t v) {
@@ -177,7 +213,8 @@ ReachableCensus censusReachable(const OccupancyMap& map, const Vec3& robot_m,
                                 const CensusOptions& options) {
   // Only the closing is a guess; the grid rule is the collision checker's own (no robot box
   // leaves the grid), so the open census keeps it.
-  const bool narrowed = options.close_unknown_voxels > 0;
+  const bool narrowed =
+      options.close_unknown_voxels > 0 || options.close_feet || options.close_tops;
   if (!options.report_sealed || !narrowed) {
     ReachableCensus c = regionOf(map, robot_m, box_half_m, scratch, options);
     if (options.report_sealed) {
@@ -188,6 +225,8 @@ ReachableCensus censusReachable(const OccupancyMap& map, const Vec3& robot_m,
   }
   CensusOptions open = options;
   open.close_unknown_voxels = 0;
+  open.close_feet = false;
+  open.close_tops = false;
   const ReachableCensus wide = regionOf(map, robot_m, box_half_m, scratch, open);
   scratch.open.swap(scratch.mask);
   ReachableCensus c = regionOf(map, robot_m, box_half_m, scratch, options);

@@ -27,7 +27,9 @@ std::vector<VoxelIndex> allVoxels(const OccupancyMap& map) {
 // The reachable census written out directly: a box centred on voxel v overlaps voxel w when
 // their metric boxes overlap with positive volume.
 // Closing: an unknown voxel with an occupied one at most `close` voxels away on every axis
-// counts as occupied. Inside the grid: every voxel the box overlaps is a voxel of the grid.
+// counts as occupied, and so does one whose column is unknown from it to the grid's bottom (top)
+// under (over) an occupied voxel, with close_feet (close_tops). Inside the grid: every voxel the
+// box overlaps is a voxel of the grid.
 ReachableCensus reachableOracle(const OccupancyMap& map, const Vec3& robot_m, const Vec3& half,
                                 const CensusOptions& options,
                                 std::set<std::array<int, 3>>* region = nullptr) {
@@ -37,9 +39,21 @@ ReachableCensus reachableOracle(const OccupancyMap& map, const Vec3& robot_m, co
     return (d.array() < half.array() + 0.5 * res - 1e-9).all();
   };
   const std::vector<VoxelIndex> all = allVoxels(map);
+  // Column ends: from w towards the grid's bottom (dz -1) or top (+1) every voxel is unknown,
+  // and the first known voxel the other way is occupied.
+  const auto endRun = [&](const VoxelIndex& w, int dz) {
+    for (VoxelIndex v = w + VoxelIndex(0, 0, dz); map.contains(v); v.z() += dz)
+      if (map.state(v) != VoxelState::kUnknown) return false;
+    for (VoxelIndex v = w - VoxelIndex(0, 0, dz); map.contains(v); v.z() -= dz)
+      if (map.state(v) != VoxelState::kUnknown) return map.state(v) == VoxelState::kOccupied;
+    return false;
+  };
   const auto solid = [&](const VoxelIndex& w) {
     if (map.state(w) == VoxelState::kOccupied) return true;
-    if (map.state(w) != VoxelState::kUnknown || options.close_unknown_voxels <= 0) return false;
+    if (map.state(w) != VoxelState::kUnknown) return false;
+    if (options.close_feet && endRun(w, -1)) return true;
+    if (options.close_tops && endRun(w, +1)) return true;
+    if (options.close_unknown_voxels <= 0) return false;
     for (const VoxelIndex& o : all)
       if (map.state(o) == VoxelState::kOccupied &&
           (o - w).cwiseAbs().maxCoeff() <= options.close_unknown_voxels)
@@ -129,7 +143,9 @@ TEST(ReachableCensus, MatchesADirectFloodOnRandomMaps) {
     // The robot box of the defaults and a thinner one (zero overlap along z).
     const Vec3 half = trial % 2 == 0 ? Vec3(0.2, 0.2, 0.15) : Vec3(0.3, 0.1, 0.1);
     const Vec3 robot(rng.uniform(0.3, 1.7), rng.uniform(0.3, 1.3), rng.uniform(0.3, 0.7));
-    const CensusOptions options{trial % 3, trial % 4 < 2};
+    CensusOptions options{trial % 3, trial % 4 < 2};
+    options.close_feet = trial % 5 < 2;
+    options.close_tops = (trial / 2) % 3 == 0;
     const ReachableCensus got = censusReachable(map, robot, half, options);
     const ReachableCensus want = reachableOracle(map, robot, half, options);
     ASSERT_EQ(got.valid, want.valid) << trial;
@@ -227,6 +243,81 @@ TEST(ReachableCensus, TheClosingSealsAnUnseenPatchButNotAnOpeningSeenThrough) {
   // Seen through, the opening is free and stays open.
   const OccupancyMap seen = wallWithPatch(true);
   EXPECT_GT(censusReachable(seen, robot, half, CensusOptions{1, true}).unknown, kBehind / 2);
+}
+
+// A hall (x < 8, free over a seen floor) before a stage (x 8-24, its inside z 0-2 unknown, its
+// top z = 3 seen from above but for a 5 x 5 patch, free over it).
+OccupancyMap hallAndStage() {
+  OccupancyMap map(OccupancyMapParams{}, Aabb{Vec3(0, 0, 0), Vec3(5.0, 3.0, 1.6)});
+  const VoxelIndex lo = map.range().min;
+  for (int x = 0; x < 25; ++x)
+    for (int y = 0; y < 15; ++y)
+      for (int z = 0; z < 8; ++z) {
+        const VoxelIndex v = lo + VoxelIndex(x, y, z);
+        const bool patch = x >= 14 && x < 19 && y >= 5 && y < 10;
+        if (x < 8) {
+          map.setState(v, z == 0 ? VoxelState::kOccupied : VoxelState::kFree);
+        } else if (z == 3 && !patch) {
+          map.setState(v, VoxelState::kOccupied);
+        } else if (z > 3) {
+          map.setState(v, VoxelState::kFree);
+        }
+      }
+  return map;
+}
+
+TEST(ReachableCensus, WhatStandsOnTheFloorIsSolidUnderItsSeenTop) {
+  const Vec3 half(0.2, 0.2, 0.15);
+  const Vec3 robot(0.5, 1.5, 0.9);
+  constexpr std::int64_t kInside = 17 * 15 * 3;
+  OccupancyMap map = hallAndStage();
+  CensusOptions options{0, true};
+  const ReachableCensus open = censusReachable(map, robot, half, options);
+  ASSERT_TRUE(open.valid);
+  EXPECT_GE(open.unknown, kInside) << "the flood enters the stage through the patch";
+  options.close_feet = true;
+  const ReachableCensus feet = censusReachable(map, robot, half, options);
+  ASSERT_TRUE(feet.valid);
+  // Only the patch's own columns stay open, grown by the box and a voxel.
+  EXPECT_GT(feet.unknown, 0);
+  EXPECT_LE(feet.unknown, 9 * 9 * 4);
+  // With the floor under the stage seen, the unknown runs stand on a known voxel: nothing is
+  // closed.
+  const VoxelIndex lo = map.range().min;
+  for (int x = 8; x < 25; ++x)
+    for (int y = 0; y < 15; ++y) map.setState(lo + VoxelIndex(x, y, 0), VoxelState::kOccupied);
+  const ReachableCensus seen_floor = censusReachable(map, robot, half, options);
+  options.close_feet = false;
+  EXPECT_EQ(seen_floor.unknown, censusReachable(map, robot, half, options).unknown);
+}
+
+TEST(ReachableCensus, TheSpaceAboveARoofSeenFromBelowIsClosedWithCloseTops) {
+  // 25 x 15 x 8 voxels: free up to z = 3, a roof at z = 4 seen from below but for a 5 x 5
+  // patch, unknown above it.
+  OccupancyMap map(OccupancyMapParams{}, Aabb{Vec3(0, 0, 0), Vec3(5.0, 3.0, 1.6)});
+  const VoxelIndex lo = map.range().min;
+  for (int x = 0; x < 25; ++x)
+    for (int y = 0; y < 15; ++y) {
+      for (int z = 0; z < 4; ++z) map.setState(lo + VoxelIndex(x, y, z), VoxelState::kFree);
+      const bool patch = x >= 10 && x < 15 && y >= 5 && y < 10;
+      if (!patch) map.setState(lo + VoxelIndex(x, y, 4), VoxelState::kOccupied);
+    }
+  const Vec3 half(0.2, 0.2, 0.15);
+  const Vec3 robot(1.0, 1.0, 0.3);
+  CensusOptions options{0, true};
+  const ReachableCensus open = censusReachable(map, robot, half, options);
+  ASSERT_TRUE(open.valid);
+  EXPECT_GE(open.unknown, 25 * 15 * 3) << "the flood rises through the patch over the roof";
+  options.close_tops = true;
+  const ReachableCensus tops = censusReachable(map, robot, half, options);
+  ASSERT_TRUE(tops.valid);
+  // Only the patch's own columns stay open, grown by the box and a voxel.
+  EXPECT_GT(tops.unknown, 0);
+  EXPECT_LE(tops.unknown, 9 * 9 * 4);
+  // close_feet alone leaves the space above open.
+  options.close_tops = false;
+  options.close_feet = true;
+  EXPECT_EQ(censusReachable(map, robot, half, options).unknown, open.unknown);
 }
 
 TEST(ReachableCensus, KeepsTheBoxInsideTheGrid) {

@@ -241,6 +241,41 @@ TEST(DepPlanner, TheClosedCensusEndsARunOnlyWhereWhatItSealedOffIsDark) {
   EXPECT_EQ(seen.status, PlanningStatus::kTrajectory) << seen.message;
 }
 
+TEST(DepPlanner, TheInsideOfAStageSeenFromAboveIsNotCountedAsUnseen) {
+  // The hall is known but for a stage (x 8-11 m, 1.6 m high): its top and sides are seen, the
+  // floor under it and its inside are not, and its west face has an unseen 1 x 1.2 m patch, too
+  // wide for the closing to seal. Through it the flood takes the inside (a tenth of the hall) for
+  // unseen space; with census_close_feet the inside is solid down to the floor and the run is
+  // complete.
+  const auto plan = [](bool feet) {
+    World w({Vec3(3, 4, 1.5)}, 100.0);
+    const VoxelIndex lo = w.map.lattice().indexOf(Vec3(8.1, 0.5, 0.1));
+    const VoxelIndex n(15, 35, 8);
+    for (int x = 0; x < n.x(); ++x)
+      for (int y = 0; y < n.y(); ++y)
+        for (int z = 0; z < n.z(); ++z) {
+          const bool top = z == n.z() - 1;
+          const bool side = z > 0 && (x == 0 || y == 0 || x == n.x() - 1 || y == n.y() - 1);
+          const bool patch = x == 0 && std::abs(y - 17) <= 2 && z >= 1 && z <= 6;
+          w.map.setState(lo + VoxelIndex(x, y, z),
+                         top || (side && !patch) ? VoxelState::kOccupied : VoxelState::kUnknown);
+        }
+    w.esdf->recompute(w.map);
+    DepParams p = noRefine();
+    p.min_goal_gain = 1.0;
+    p.census_close_feet = feet;
+    DepPlanner planner(p);
+    planner.setup(w.context);
+    return planner.plan(requestAt(Vec3(3, 4, 1.5)), {});
+  };
+  const PlanningResult with_feet = plan(true);
+  EXPECT_EQ(with_feet.status, PlanningStatus::kComplete) << with_feet.message;
+  EXPECT_NE(with_feet.message.find("unseen gaps in surfaces closed"), std::string::npos)
+      << with_feet.message;
+  const PlanningResult without = plan(false);
+  EXPECT_EQ(without.status, PlanningStatus::kTrajectory) << without.message;
+}
+
 TEST(DepPlanner, SmallGoalsAreTakenWhileTheCensusSaysMuchIsUnseen) {
   // The hall is known but for a 4 x 5 x 1.6 m block of open space away from the walls, which the
   // robot sees into. min_goal_gain is set above every node's gain, so the gain rule alone would
@@ -310,6 +345,55 @@ TEST(DepPlanner, SmallGoalsAreTakenWhileTheCensusSaysMuchIsUnseen) {
       nullptr);
   EXPECT_EQ(none.status, PlanningStatus::kComplete);
   EXPECT_NE(none.message.find("unseen_goal_factor"), std::string::npos) << none.message;
+}
+
+TEST(DepPlanner, SmallGoalsReadTheOpenCensusWhereTheClosingSealedSpaceSeenInto) {
+  // A corridor behind the hall's north wall (y 6.6-7.8 m), unknown but for two rows of free
+  // voxels, opens onto the hall through a 0.8 m gap that the closing narrows below the box: the
+  // closed census leaves it out (and says nearly all is known), the open census counts it. What
+  // the closing sealed was seen into, so the estimate is the open census's, and it says a tenth
+  // is unseen: smaller goals are taken.
+  const auto plan = [](double min_goal_gain, ReachableCensus* census_out) {
+    World w({Vec3(3, 3, 1.5)}, 100.0);
+    const VoxelIndex lo = w.map.lattice().indexOf(Vec3(0.3, 6.5, 0.1));
+    for (int x = 0; x < 57; ++x)
+      for (int y = 0; y < 7; ++y)
+        for (int z = 0; z < 14; ++z) {
+          const VoxelIndex v = lo + VoxelIndex(x, y, z);
+          const bool mouth = y == 0 && x >= 28 && x < 32 && z >= 2 && z < 12;
+          const bool ray = y > 0 && (z == 5 || z == 9) && y == 3;
+          w.map.setState(v, y == 0 && !mouth ? VoxelState::kOccupied
+                                             : (ray ? VoxelState::kFree : VoxelState::kUnknown));
+        }
+    w.esdf->recompute(w.map);
+    if (census_out != nullptr) {
+      CensusOptions options;
+      options.close_unknown_voxels = DepParams{}.census_close_voxels;
+      options.close_feet = options.close_tops = true;
+      options.report_sealed = true;
+      *census_out = censusReachable(w.map, Vec3(3, 3, 1.5), 0.5 * RobotParams{}.size_m, options);
+    }
+    DepParams p = noRefine();
+    p.min_goal_gain = min_goal_gain;
+    DepPlanner planner(p);
+    planner.setup(w.context);
+    return planner.plan(requestAt(Vec3(3, 3, 1.5)), {});
+  };
+  ReachableCensus census;
+  const PlanningResult first = plan(1.0, &census);
+  ASSERT_TRUE(census.valid);
+  EXPECT_GE(census.knownFraction(), DepParams{}.unseen_known_max);
+  EXPECT_GT(static_cast<double>(census.sealed_free),
+            DepParams{}.census_dark_fraction * static_cast<double>(census.sealed));
+  EXPECT_GT(census.openKnownFraction(), DepParams{}.unseen_known_min);
+  EXPECT_LT(census.openKnownFraction(), DepParams{}.unseen_known_max);
+  ASSERT_EQ(first.status, PlanningStatus::kTrajectory) << first.message;
+  double max_gain = 0.0;
+  for (const auto& [key, value] : first.stats)
+    if (key == "max_gain") max_gain = value;
+  ASSERT_GT(max_gain, 100.0);
+  const PlanningResult small = plan(1.25 * max_gain, nullptr);
+  EXPECT_EQ(small.status, PlanningStatus::kTrajectory) << small.message;
 }
 
 // Completion after 3 iterations without a new node; every node with any gain is a goal.

@@ -60,6 +60,17 @@ struct CensusOptions {
   /// (ReachableCensus::sealed, sealed_free). Doubles the cost. The grid rule is not a guess (no
   /// robot box leaves the grid), so the open census keeps box_inside_grid.
   bool report_sealed = false;
+  /// Unknown voxels under an occupied one, down to the grid's bottom layer with no known voxel
+  /// between, count as occupied: what stands on the floor is solid down to it. An object seen
+  /// from above or from the side but never below (a stage, a seating tier, a piano, the foot of
+  /// a rock wall hidden by rubble) then does not let the flood in through an unseen face and on
+  /// through the unseen floor under it. A column with a known voxel under the unknown run (the
+  /// floor seen under a table) is left as it is. false = off.
+  bool close_feet = false;
+  /// The same upwards: unknown voxels over an occupied one, up to the grid's top layer with no
+  /// known voxel between, count as occupied (the space above a roof or a ceiling seen from below
+  /// only). false = off.
+  bool close_tops = false;
 };
 
 /// Buffers a caller keeps between censuses of the same map, so that each does not allocate (and
@@ -68,7 +79,8 @@ struct CensusScratch {
   std::vector<std::uint8_t> mask;
   std::vector<std::uint8_t> tmp;
   std::vector<std::int32_t> queue;
-  std::vector<std::uint8_t> open;  ///< the open region, with report_sealed
+  std::vector<std::uint8_t> open;         ///< the open region, with report_sealed
+  std::vector<std::int32_t> first_known;  ///< per column, with close_feet
 };
 
 /// O(grid voxels): separable dilations and one flood fill.

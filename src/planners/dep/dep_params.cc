@@ -51,6 +51,8 @@ void visit(DepParams& p, const FieldVisitor& v) {
   v.real("low_yield_radius_m", p.low_yield_radius_m);
   v.real("complete_known_fraction", p.complete_known_fraction);
   v.integer("census_close_voxels", p.census_close_voxels);
+  v.flag("census_close_feet", p.census_close_feet);
+  v.flag("census_close_tops", p.census_close_tops);
   v.real("census_dark_fraction", p.census_dark_fraction);
   v.real("unseen_goal_factor", p.unseen_goal_factor);
   v.real("unseen_known_min", p.unseen_known_min);

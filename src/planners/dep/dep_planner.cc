@@ -1017,6 +1017,8 @@ PlanningResult DepPlanner::explore(const PlanningRequest& request,
   // voxels each; when the map says little is left, stop rather than fly them.
   CensusOptions census_options;
   census_options.close_unknown_voxels = params_.census_close_voxels;
+  census_options.close_feet = params_.census_close_feet;
+  census_options.close_tops = params_.census_close_tops;
   census_options.report_sealed = true;
   const ReachableCensus& census = stats_.census =
       censusReachable(*context_.map, request.current.position_m, 0.5 * context_.robot.size_m,
@@ -1115,11 +1117,12 @@ PlanningResult DepPlanner::explore(const PlanningRequest& request,
   stats_.max_gain = max_gain;
   // The gain rule would end the run; if both censuses say a tenth of the reachable space is still
   // unseen, smaller goals are worth a trip (a passage seen end-on promises little to any node).
+  // The estimate is the one the stop reads: the closed census only where what it sealed is dark.
   goal_floor_ = params_.min_goal_gain;
-  if (max_gain < params_.min_goal_gain && census.valid &&
-      census.knownFraction() >= params_.unseen_known_min &&
-      census.knownFraction() < params_.unseen_known_max &&
-      census.openKnownFraction() >= census.knownFraction() - params_.unseen_open_gap) {
+  const double estimate = dark ? census.knownFraction() : census.openKnownFraction();
+  if (max_gain < params_.min_goal_gain && census.valid && estimate >= params_.unseen_known_min &&
+      estimate < params_.unseen_known_max &&
+      census.openKnownFraction() >= estimate - params_.unseen_open_gap) {
     goal_floor_ = params_.unseen_goal_factor * params_.min_goal_gain;
     // The update rule refreshes stale gains only down to min_goal_gain; refresh the rest that
     // may now be goals, so that none is chosen on an old gain.

@@ -132,6 +132,14 @@ struct DepParams {
   /// a wall no more than two voxels across then does not open the inside of a solid to the
   /// estimate (docs/dep-planner.md).
   int census_close_voxels = 1;
+  /// The census also takes unknown voxels under an occupied one, down to the grid's bottom with
+  /// no known voxel between, as occupied (CensusOptions::close_feet), default true: the unseen
+  /// faces of what stands on the floor (a stage, seating tiers, the foot of a rock wall) then do
+  /// not open its inside to the estimate (docs/dep-planner.md).
+  bool census_close_feet = true;
+  /// The same upwards (CensusOptions::close_tops), default true: the space above a roof seen only
+  /// from below (a tunnel's roof slabs reaching above the bounds) is not counted as unseen.
+  bool census_close_tops = true;
   /// The closed census may end a run only if at most this fraction of what the closing cut off
   /// is known free (dark: space no ray has entered, the inside of a solid); in
   /// [0, 1], default 0.01. Otherwise only the open census counts (docs/dep-planner.md).
@@ -139,15 +147,19 @@ struct DepParams {
   /// Where the gain rule would end the run while the census says a tenth of the reachable space
   /// is still unseen, goals down to unseen_goal_factor * min_goal_gain are taken (not in the
   /// paper; docs/dep-planner.md): a passage seen only end-on through its mouth, or a room seen
-  /// through a door, promises little to any node. The closed-census estimate must lie in
+  /// through a door, promises little to any node. The estimate the stop reads (the closed census
+  /// where what it sealed off is dark, otherwise the open one) must lie in
   /// [unseen_known_min, unseen_known_max) and the open census must confirm it (at most
   /// unseen_open_gap below). Below unseen_known_min the census is taken to leak (a flood through
   /// an unseen patch into the inside of a solid, as in the auditorium's tiers: 0.77-0.80 there
-  /// at 99 % coverage) rather than to count real space. unseen_goal_factor in (0, 1] (1 turns it
-  /// off), default 0.5; the bounds and the gap in [0, 1], defaults 0.82, 0.95 and 0.03.
+  /// at 99 % coverage) rather than to count real space. From unseen_known_max to the stop's
+  /// complete_known_fraction the gain rule has the say: there the census agrees with the truth to
+  /// a point (office: 0.948 against 0.953), and what is left is what no node sees.
+  /// unseen_goal_factor in (0, 1] (1 turns it off), default 0.5; the bounds and the gap in
+  /// [0, 1], defaults 0.82, 0.93 and 0.03.
   double unseen_goal_factor = 0.5;
   double unseen_known_min = 0.82;
-  double unseen_known_max = 0.95;
+  double unseen_known_max = 0.93;
   double unseen_open_gap = 0.03;
   /// A goal needs this much room beyond the safety margin above and below the bare robot box,
   /// free of occupied voxels (as CollisionParams::vertical_extra_m, for goals only; sideways the
