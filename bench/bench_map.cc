@@ -172,7 +172,8 @@ BENCHMARK(BM_EsdfFullRecompute40x30x3)->Unit(benchmark::kMillisecond);
 
 // DEP's stop check runs this once per planning iteration (with open_too: the closed and the
 // open census; with feet_tops: unknown runs between an occupied voxel and the grid's bottom or
-// top closed too): 40 x 30 x 3 m is 450,000 voxels, the size of the office scenario's grid.
+// top closed too, in both): 40 x 30 x 3 m is 450,000 voxels, the size of the office scenario's
+// grid.
 void BM_ReachableCensus40x30x3(benchmark::State& state) {
   const CameraModel camera{CameraParams{}};
   OccupancyMap map(OccupancyMapParams{}, Aabb(Vec3(0.0, 0.0, 0.0), Vec3(40.0, 30.0, 3.0)));
@@ -182,7 +183,7 @@ void BM_ReachableCensus40x30x3(benchmark::State& state) {
   CensusScratch scratch;  // as the planner keeps it
   CensusOptions options;  // closing by one voxel; the planner's adds the rest (args 1, 1)
   options.report_sealed = state.range(0) != 0;
-  options.close_feet = options.close_tops = state.range(1) != 0;
+  options.close_feet = options.close_tops = options.open_keeps_columns = state.range(1) != 0;
   if (!censusReachable(map, robot, half, scratch, options).valid)
     state.SkipWithError("no free voxel at the robot");
   for (auto _ : state)

@@ -58,6 +58,7 @@ void closeColumnEnds(const OccupancyMap& map, const Padded& g, bool from_bottom,
                      std::vector<std::int32_t>& first, std::vector<std::uint8_t>& blocked) {
   constexpr auto kUnknown = static_cast<std::uint8_t>(VoxelState::kUnknown);
   constexpr auto kOccupied = static_cast<std::uint8_t>(VoxelState::kOccupied);
+  constexpr auto kFree = static_cast<std::uint8_t>(VoxelState::kFree);
   const VoxelBlockRange& range = map.range();
   const std::uint8_t* s = map.stateData();
   const std::int64_t dx = range.dims.x(), dy = range.dims.y(), dz = range.dims.z();
@@ -70,7 +71,20 @@ void closeColumnEnds(const OccupancyMap& map, const Padded& g, bool from_bottom,
     for (std::int64_t i = 0; i < layer; ++i) {
       std::int32_t& f = first[static_cast<std::size_t>(i)];
       if (f >= 0 || row[i] == kUnknown) continue;
-      f = row[i] == kOccupied ? static_cast<std::int32_t>(step) : 0;
+      // The cap must be a surface seen from the run's far side: a top with a known free voxel
+      // over it (a roof with one under it). A ceiling over an unseen room, or a floor under one,
+      // closes nothing.
+      const std::int64_t beyond = from_bottom ? z + 1 : z - 1;
+      bool seen_side = false;
+      if (beyond >= 0 && beyond < dz && row[i] == kOccupied) {
+        const std::int64_t x = i % dx, y = i / dx;
+        for (std::int64_t yy = std::max<std::int64_t>(0, y - 1); yy <= std::min(dy - 1, y + 1);
+             ++yy)
+          for (std::int64_t xx = std::max<std::int64_t>(0, x - 1); xx <= std::min(dx - 1, x + 1);
+               ++xx)
+            seen_side = seen_side || s[beyond * layer + yy * dx + xx] == kFree;
+      }
+      f = row[i] == kOccupied && seen_side ? static_cast<std::int32_t>(step) : 0;
       --open_columns;
     }
   }
@@ -213,8 +227,8 @@ ReachableCensus censusReachable(const OccupancyMap& map, const Vec3& robot_m,
                                 const CensusOptions& options) {
   // Only the closing is a guess; the grid rule is the collision checker's own (no robot box
   // leaves the grid), so the open census keeps it.
-  const bool narrowed =
-      options.close_unknown_voxels > 0 || options.close_feet || options.close_tops;
+  const bool narrowed = options.close_unknown_voxels > 0 ||
+                        (!options.open_keeps_columns && (options.close_feet || options.close_tops));
   if (!options.report_sealed || !narrowed) {
     ReachableCensus c = regionOf(map, robot_m, box_half_m, scratch, options);
     if (options.report_sealed) {
@@ -225,8 +239,10 @@ ReachableCensus censusReachable(const OccupancyMap& map, const Vec3& robot_m,
   }
   CensusOptions open = options;
   open.close_unknown_voxels = 0;
-  open.close_feet = false;
-  open.close_tops = false;
+  if (!options.open_keeps_columns) {
+    open.close_feet = false;
+    open.close_tops = false;
+  }
   const ReachableCensus wide = regionOf(map, robot_m, box_half_m, scratch, open);
   scratch.open.swap(scratch.mask);
   ReachableCensus c = regionOf(map, robot_m, box_half_m, scratch, options);

@@ -40,12 +40,19 @@ ReachableCensus reachableOracle(const OccupancyMap& map, const Vec3& robot_m, co
   };
   const std::vector<VoxelIndex> all = allVoxels(map);
   // Column ends: from w towards the grid's bottom (dz -1) or top (+1) every voxel is unknown,
-  // and the first known voxel the other way is occupied.
+  // and the first known voxel the other way is occupied, with a known free voxel beyond it in
+  // its column or a neighbouring one (a top seen from above, a roof from below).
   const auto endRun = [&](const VoxelIndex& w, int dz) {
     for (VoxelIndex v = w + VoxelIndex(0, 0, dz); map.contains(v); v.z() += dz)
       if (map.state(v) != VoxelState::kUnknown) return false;
-    for (VoxelIndex v = w - VoxelIndex(0, 0, dz); map.contains(v); v.z() -= dz)
-      if (map.state(v) != VoxelState::kUnknown) return map.state(v) == VoxelState::kOccupied;
+    for (VoxelIndex v = w - VoxelIndex(0, 0, dz); map.contains(v); v.z() -= dz) {
+      if (map.state(v) == VoxelState::kUnknown) continue;
+      if (map.state(v) != VoxelState::kOccupied) return false;
+      for (int dx = -1; dx <= 1; ++dx)  // a known free voxel beyond the cap, next to its column
+        for (int dy = -1; dy <= 1; ++dy)
+          if (map.state(VoxelIndex(v + VoxelIndex(dx, dy, -dz))) == VoxelState::kFree) return true;
+      return false;
+    }
     return false;
   };
   const auto solid = [&](const VoxelIndex& w) {
@@ -146,6 +153,7 @@ TEST(ReachableCensus, MatchesADirectFloodOnRandomMaps) {
     CensusOptions options{trial % 3, trial % 4 < 2};
     options.close_feet = trial % 5 < 2;
     options.close_tops = (trial / 2) % 3 == 0;
+    options.open_keeps_columns = (trial / 3) % 2 == 0;
     const ReachableCensus got = censusReachable(map, robot, half, options);
     const ReachableCensus want = reachableOracle(map, robot, half, options);
     ASSERT_EQ(got.valid, want.valid) << trial;
@@ -154,14 +162,18 @@ TEST(ReachableCensus, MatchesADirectFloodOnRandomMaps) {
     EXPECT_EQ(got.reached, want.reached) << trial;
     EXPECT_EQ(got.region, want.region) << trial;
     EXPECT_EQ(got.unknown, want.unknown) << trial;
-    // What the closing cut off: the open region's voxels (no closing, the same grid rule)
-    // outside this one.
+    // What the closing cut off: the open region's voxels (no closing; the same grid rule, and the
+    // column rules where the open census keeps them) outside this one.
     CensusOptions reporting = options;
     reporting.report_sealed = true;
     const ReachableCensus both = censusReachable(map, robot, half, reporting);
     std::set<std::array<int, 3>> open_set, narrow_set;
-    const ReachableCensus open =
-        reachableOracle(map, robot, half, CensusOptions{0, options.box_inside_grid}, &open_set);
+    CensusOptions wide{0, options.box_inside_grid};
+    if (options.open_keeps_columns) {
+      wide.close_feet = options.close_feet;
+      wide.close_tops = options.close_tops;
+    }
+    const ReachableCensus open = reachableOracle(map, robot, half, wide, &open_set);
     (void)reachableOracle(map, robot, half, options, &narrow_set);
     EXPECT_EQ(both.region, want.region) << trial;
     EXPECT_EQ(both.open_region, open.region) << trial;
@@ -289,6 +301,13 @@ TEST(ReachableCensus, WhatStandsOnTheFloorIsSolidUnderItsSeenTop) {
   const ReachableCensus seen_floor = censusReachable(map, robot, half, options);
   options.close_feet = false;
   EXPECT_EQ(seen_floor.unknown, censusReachable(map, robot, half, options).unknown);
+  // A top with nothing known over it (a ceiling over an unseen room) closes nothing either.
+  OccupancyMap ceiling = hallAndStage();
+  for (int x = 8; x < 25; ++x)
+    for (int y = 0; y < 15; ++y) ceiling.setState(lo + VoxelIndex(x, y, 4), VoxelState::kUnknown);
+  const ReachableCensus plain = censusReachable(ceiling, robot, half, options);
+  options.close_feet = true;
+  EXPECT_EQ(censusReachable(ceiling, robot, half, options).unknown, plain.unknown);
 }
 
 TEST(ReachableCensus, TheSpaceAboveARoofSeenFromBelowIsClosedWithCloseTops) {

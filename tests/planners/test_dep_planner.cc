@@ -247,7 +247,7 @@ TEST(DepPlanner, TheInsideOfAStageSeenFromAboveIsNotCountedAsUnseen) {
   // wide for the closing to seal. Through it the flood takes the inside (a tenth of the hall) for
   // unseen space; with census_close_feet the inside is solid down to the floor and the run is
   // complete.
-  const auto plan = [](bool feet) {
+  const auto plan = [](bool feet, bool guard) {
     World w({Vec3(3, 4, 1.5)}, 100.0);
     const VoxelIndex lo = w.map.lattice().indexOf(Vec3(8.1, 0.5, 0.1));
     const VoxelIndex n(15, 35, 8);
@@ -264,15 +264,19 @@ TEST(DepPlanner, TheInsideOfAStageSeenFromAboveIsNotCountedAsUnseen) {
     DepParams p = noRefine();
     p.min_goal_gain = 1.0;
     p.census_close_feet = feet;
+    p.census_guard_columns = guard;
     DepPlanner planner(p);
     planner.setup(w.context);
     return planner.plan(requestAt(Vec3(3, 4, 1.5)), {});
   };
-  const PlanningResult with_feet = plan(true);
+  const PlanningResult with_feet = plan(true, false);
   EXPECT_EQ(with_feet.status, PlanningStatus::kComplete) << with_feet.message;
-  EXPECT_NE(with_feet.message.find("unseen gaps in surfaces closed"), std::string::npos)
-      << with_feet.message;
-  const PlanningResult without = plan(false);
+  // Guarded, the closed census ends it: what the rule cut off is dark.
+  const PlanningResult guarded = plan(true, true);
+  EXPECT_EQ(guarded.status, PlanningStatus::kComplete) << guarded.message;
+  EXPECT_NE(guarded.message.find("unseen gaps in surfaces closed"), std::string::npos)
+      << guarded.message;
+  const PlanningResult without = plan(false, false);
   EXPECT_EQ(without.status, PlanningStatus::kTrajectory) << without.message;
 }
 

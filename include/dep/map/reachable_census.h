@@ -56,8 +56,8 @@ struct CensusOptions {
   /// The box must lie inside the grid, as the planners' collision checker requires; otherwise a
   /// box half below the floor's voxel layer would slip under walls.
   bool box_inside_grid = true;
-  /// Also take the census without the closing, and report what the closing cut off
-  /// (ReachableCensus::sealed, sealed_free). Doubles the cost. The grid rule is not a guess (no
+  /// Also take the census without the closing (the open census), and report what the closing cut
+  /// off (ReachableCensus::sealed, sealed_free). Doubles the cost. The grid rule is not a guess (no
   /// robot box leaves the grid), so the open census keeps box_inside_grid.
   bool report_sealed = false;
   /// Unknown voxels under an occupied one, down to the grid's bottom layer with no known voxel
@@ -71,6 +71,10 @@ struct CensusOptions {
   /// known voxel between, count as occupied (the space above a roof or a ceiling seen from below
   /// only). false = off.
   bool close_tops = false;
+  /// The open census of report_sealed keeps close_feet and close_tops, so that only what the
+  /// closing by close_unknown_voxels cuts off is reported as sealed. false = the open census
+  /// drops them too.
+  bool open_keeps_columns = false;
 };
 
 /// Buffers a caller keeps between censuses of the same map, so that each does not allocate (and

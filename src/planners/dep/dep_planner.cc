@@ -1019,6 +1019,7 @@ PlanningResult DepPlanner::explore(const PlanningRequest& request,
   census_options.close_unknown_voxels = params_.census_close_voxels;
   census_options.close_feet = params_.census_close_feet;
   census_options.close_tops = params_.census_close_tops;
+  census_options.open_keeps_columns = !params_.census_guard_columns;
   census_options.report_sealed = true;
   const ReachableCensus& census = stats_.census =
       censusReachable(*context_.map, request.current.position_m, 0.5 * context_.robot.size_m,

@@ -140,6 +140,13 @@ struct DepParams {
   /// The same upwards (CensusOptions::close_tops), default true: the space above a roof seen only
   /// from below (a tunnel's roof slabs reaching above the bounds) is not counted as unseen.
   bool census_close_tops = true;
+  /// The dark guard (census_dark_fraction) also judges what the column rules cut off: the open
+  /// census then drops them too. Default false: the open census keeps them, and only what the
+  /// closing by census_close_voxels seals is judged. The column rules close unknown runs only, so
+  /// what they cut off is dark but for its edges; judged with it, the auditorium's tiers (1.0-1.2
+  /// % of the sealed part known free, pockets between seat rows) kept the closed census from
+  /// ending runs (docs/dep-planner.md).
+  bool census_guard_columns = false;
   /// The closed census may end a run only if at most this fraction of what the closing cut off
   /// is known free (dark: space no ray has entered, the inside of a solid); in
   /// [0, 1], default 0.01. Otherwise only the open census counts (docs/dep-planner.md).
