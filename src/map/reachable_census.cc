@@ -52,8 +52,9 @@ void dilate(std::vector<std::uint8_t>& mask, std::vector<std::uint8_t>& tmp, con
   pass(nx * g.ny, g.nz, r.z());
 }
 
-// Per column, the first known voxel from the grid's bottom (or top); if it is occupied, the
-// unknown run between it and the grid's end is marked in `blocked` (padded layout).
+// Per column, the first known voxel from the grid's bottom (or top); if it is occupied and seen
+// from the far side, the unknown run between it and the grid's end is marked in `blocked`
+// (padded layout).
 void closeColumnEnds(const OccupancyMap& map, const Padded& g, bool from_bottom,
                      std::vector<std::int32_t>& first, std::vector<std::uint8_t>& blocked) {
   constexpr auto kUnknown = static_cast<std::uint8_t>(VoxelState::kUnknown);
@@ -72,19 +73,20 @@ void closeColumnEnds(const OccupancyMap& map, const Padded& g, bool from_bottom,
       std::int32_t& f = first[static_cast<std::size_t>(i)];
       if (f >= 0 || row[i] == kUnknown) continue;
       // The cap must be a surface seen from the run's far side: a top with a known free voxel
-      // over it (a roof with one under it). A ceiling over an unseen room, or a floor under one,
-      // closes nothing.
+      // over it or over a neighbouring column (a roof with one under it). A ceiling over an
+      // unseen room, or a floor under one, closes nothing.
       const std::int64_t beyond = from_bottom ? z + 1 : z - 1;
-      bool seen_side = false;
-      if (beyond >= 0 && beyond < dz && row[i] == kOccupied) {
+      const auto seenSide = [&] {
+        if (beyond < 0 || beyond >= dz) return false;
         const std::int64_t x = i % dx, y = i / dx;
         for (std::int64_t yy = std::max<std::int64_t>(0, y - 1); yy <= std::min(dy - 1, y + 1);
              ++yy)
           for (std::int64_t xx = std::max<std::int64_t>(0, x - 1); xx <= std::min(dx - 1, x + 1);
                ++xx)
-            seen_side = seen_side || s[beyond * layer + yy * dx + xx] == kFree;
-      }
-      f = row[i] == kOccupied && seen_side ? static_cast<std::int32_t>(step) : 0;
+            if (s[beyond * layer + yy * dx + xx] == kFree) return true;
+        return false;
+      };
+      f = row[i] == kOccupied && seenSide() ? static_cast<std::int32_t>(step) : 0;
       --open_columns;
     }
   }

@@ -64,12 +64,13 @@ struct CensusOptions {
   /// between, count as occupied: what stands on the floor is solid down to it. An object seen
   /// from above or from the side but never below (a stage, a seating tier, a piano, the foot of
   /// a rock wall hidden by rubble) then does not let the flood in through an unseen face and on
-  /// through the unseen floor under it. A column with a known voxel under the unknown run (the
-  /// floor seen under a table) is left as it is. false = off.
+  /// through the unseen floor under it. The occupied voxel must have been seen from above (a
+  /// known free voxel over it or over a neighbouring column), so a ceiling over an unseen room
+  /// closes nothing. A column with a known voxel under the unknown run (the floor seen under a
+  /// table) is left as it is. false = off.
   bool close_feet = false;
-  /// The same upwards: unknown voxels over an occupied one, up to the grid's top layer with no
-  /// known voxel between, count as occupied (the space above a roof or a ceiling seen from below
-  /// only). false = off.
+  /// The same upwards: unknown voxels over an occupied one seen from below, up to the grid's top
+  /// layer with no known voxel between, count as occupied (the space above a roof). false = off.
   bool close_tops = false;
   /// The open census of report_sealed keeps close_feet and close_tops, so that only what the
   /// closing by close_unknown_voxels cuts off is reported as sealed. false = the open census
@@ -84,7 +85,7 @@ struct CensusScratch {
   std::vector<std::uint8_t> tmp;
   std::vector<std::int32_t> queue;
   std::vector<std::uint8_t> open;         ///< the open region, with report_sealed
-  std::vector<std::int32_t> first_known;  ///< per column, with close_feet
+  std::vector<std::int32_t> first_known;  ///< per column, with close_feet or close_tops
 };
 
 /// O(grid voxels): separable dilations and one flood fill.

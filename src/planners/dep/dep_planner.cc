@@ -1026,19 +1026,19 @@ PlanningResult DepPlanner::explore(const PlanningRequest& request,
                       census_scratch_, census_options);
   // The closing may only end a run where what it cut off is dark, space no ray has entered (the
   // inside of a solid, the outside of a tunnel); where the camera has seen into it (a passage
-  // whose mouth narrowed), the open census has the say.
+  // whose mouth narrowed), the open census has the say. This estimate also gates the smaller
+  // goals below.
   const bool dark = static_cast<double>(census.sealed_free) <=
                     params_.census_dark_fraction * static_cast<double>(census.sealed);
-  const bool closed_done = dark && census.knownFraction() >= params_.complete_known_fraction;
-  const bool open_done = census.openKnownFraction() >= params_.complete_known_fraction;
-  if (params_.complete_known_fraction > 0.0 && census.valid && (closed_done || open_done)) {
+  const bool closed = dark && census.knownFraction() > census.openKnownFraction();
+  const double estimate = closed ? census.knownFraction() : census.openKnownFraction();
+  if (params_.complete_known_fraction > 0.0 && census.valid &&
+      estimate >= params_.complete_known_fraction) {
     r.status = PlanningStatus::kComplete;
-    const bool closed = closed_done && !open_done;
     char line[200];
     std::snprintf(line, sizeof(line),
                   "%.1f %% of the reachable space is known (at least %.1f %%%s); %lld voxels left",
-                  100.0 * (closed ? census.knownFraction() : census.openKnownFraction()),
-                  100.0 * params_.complete_known_fraction,
+                  100.0 * estimate, 100.0 * params_.complete_known_fraction,
                   closed ? ", unseen gaps in surfaces closed" : "",
                   static_cast<long long>(closed ? census.unknown : census.open_unknown));
     r.message = line;
@@ -1118,9 +1118,8 @@ PlanningResult DepPlanner::explore(const PlanningRequest& request,
   stats_.max_gain = max_gain;
   // The gain rule would end the run; if both censuses say a tenth of the reachable space is still
   // unseen, smaller goals are worth a trip (a passage seen end-on promises little to any node).
-  // The estimate is the one the stop reads: the closed census only where what it sealed is dark.
+  // The estimate is the one the stop reads.
   goal_floor_ = params_.min_goal_gain;
-  const double estimate = dark ? census.knownFraction() : census.openKnownFraction();
   if (max_gain < params_.min_goal_gain && census.valid && estimate >= params_.unseen_known_min &&
       estimate < params_.unseen_known_max &&
       census.openKnownFraction() >= estimate - params_.unseen_open_gap) {

@@ -132,8 +132,9 @@ struct DepParams {
   /// a wall no more than two voxels across then does not open the inside of a solid to the
   /// estimate (docs/dep-planner.md).
   int census_close_voxels = 1;
-  /// The census also takes unknown voxels under an occupied one, down to the grid's bottom with
-  /// no known voxel between, as occupied (CensusOptions::close_feet), default true: the unseen
+  /// The census also takes unknown voxels under an occupied one seen from above, down to the
+  /// grid's bottom with no known voxel between, as occupied (CensusOptions::close_feet), default
+  /// true: the unseen
   /// faces of what stands on the floor (a stage, seating tiers, the foot of a rock wall) then do
   /// not open its inside to the estimate (docs/dep-planner.md).
   bool census_close_feet = true;
@@ -154,8 +155,8 @@ struct DepParams {
   /// Where the gain rule would end the run while the census says a tenth of the reachable space
   /// is still unseen, goals down to unseen_goal_factor * min_goal_gain are taken (not in the
   /// paper; docs/dep-planner.md): a passage seen only end-on through its mouth, or a room seen
-  /// through a door, promises little to any node. The estimate the stop reads (the closed census
-  /// where what it sealed off is dark, otherwise the open one) must lie in
+  /// through a door, promises little to any node. The estimate the stop reads (the larger of the
+  /// open census and, where what it sealed off is dark, the closed one) must lie in
   /// [unseen_known_min, unseen_known_max) and the open census must confirm it (at most
   /// unseen_open_gap below). Below unseen_known_min the census is taken to leak (a flood through
   /// an unseen patch into the inside of a solid, as in the auditorium's tiers: 0.77-0.80 there
