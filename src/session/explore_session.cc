@@ -74,6 +74,7 @@ void visitSessionParams(P& p, F&& f) {
   f("session.sample_period_s", p.session.sample_period_s);
   f("session.max_failed_plans", p.session.max_failed_plans);
   f("session.min_growth_voxels", p.session.min_growth_voxels);
+  f("session.complete_check_period_s", p.session.complete_check_period_s);
   f("compute.mode", p.compute.mode);
   f("compute.scale", p.compute.scale);
   f("compute.fixed_s", p.compute.fixed_s);
@@ -177,6 +178,7 @@ void SessionParams::validate(const std::string& prefix) const {
     throw ConfigError(prefix + ".min_growth_voxels",
                       "expected an integer >= 0, got " + std::to_string(min_growth_voxels));
   }
+  requireNonNegative(complete_check_period_s, prefix + ".complete_check_period_s");
 }
 
 void ExploreSessionParams::validate() const {
@@ -204,7 +206,18 @@ ExploreSessionParams readSessionParams(const ParamSet& params) {
     }
   }
   p.requireAllUsed("session parameters");
-  out.validate();
+  try {
+    out.validate();
+  } catch (const ConfigError& e) {
+    // The range checks name the key; add where it was set (file and line, or command line).
+    const std::string what = e.what();
+    for (const std::string& key : p.keys()) {
+      if (what.rfind(key + ":", 0) == 0 && !p.source(key).empty()) {
+        throw ConfigError(p.source(key), what);
+      }
+    }
+    throw;
+  }
   return out;
 }
 
@@ -448,6 +461,30 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
     pending = Pending{std::move(r), sim.now_s() + charged_s, replan, blocked};
   };
 
+  // The in-flight completion check: a kComplete answer is applied, like a plan's, once the
+  // compute it took has been charged; any other answer is dropped (the vehicle flies on).
+  double next_check_s = 0.0;
+  auto checkComplete = [&]() {
+    const double period = sp.session.complete_check_period_s;
+    if (period <= 0.0 || !flying_trajectory || vehicle.idle() || pending) return;
+    const double now = sim.now_s();
+    if (now + kTimeEps < next_check_s) return;
+    next_check_s = now + period;
+    PlanningRequest request;
+    request.current = vehicle.pose();
+    request.velocity_mps = vehicle.velocity_mps();
+    request.time_s = now;
+    request.current_trajectory = &current;
+    const double cpu0 = threadCpuTime_s();
+    PlanningResult r = planner->checkComplete(request);
+    const double cpu_s = threadCpuTime_s() - cpu0;
+    const double charged_s = charger.charge(cpu_s);
+    ex.complete_checks.push_back({now, false, toString(r.status), cpu_s, charged_s, r.stats});
+    if (r.status != PlanningStatus::kComplete) return;
+    options.log.info("planner: exploration complete (" + r.message + ")");
+    pending = Pending{std::move(r), now + charged_s, false, false};
+  };
+
   auto fly = [&](const Trajectory& t) {
     std::vector<Pose> waypoints = t.waypoints;
     // Planned from where the vehicle was when the computation started; if it has moved on since
@@ -603,6 +640,10 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
           if (applyIfDue()) break;
         }
       }
+    }
+    if (new_frame) {
+      checkComplete();
+      if (applyIfDue()) break;
     }
     new_frame = false;
     if (!pending && vehicle.idle() && t + kTimeEps >= next_plan_s) {

@@ -66,6 +66,30 @@ std::vector<double> callCpu(const ExploreRecord& e, bool replan) {
   return out;
 }
 
+std::vector<double> checkCpu(const ExploreRecord& e) {
+  std::vector<double> out;
+  for (const PlanCallRecord& c : e.complete_checks) out.push_back(c.cpu_s);
+  return out;
+}
+
+Json callsJson(const std::vector<PlanCallRecord>& records) {
+  Json calls = Json::array();
+  for (const PlanCallRecord& c : records) {
+    Json call = {{"time_s", number(c.time_s)},
+                 {"replan", c.replan},
+                 {"status", c.status},
+                 {"cpu_ms", number(c.cpu_s * 1e3)},
+                 {"charged_s", number(c.charged_s)}};
+    if (!c.stats.empty()) {
+      Json stats = Json::object();
+      for (const auto& [name, value] : c.stats) stats[name] = number(value);
+      call["stats"] = stats;
+    }
+    calls.push_back(call);
+  }
+  return calls;
+}
+
 void addExploreMetrics(const ExploreRecord& e, Json& j) {
   const bool hide = e.deterministic;
   j["compute_mode"] = e.deterministic ? "deterministic" : "measured";
@@ -78,6 +102,7 @@ void addExploreMetrics(const ExploreRecord& e, Json& j) {
   j["plan_time_ms"] = summaryJson(callCpu(e, false), 1e3, hide);
   j["replan_time_ms"] = summaryJson(callCpu(e, true), 1e3, hide);
   j["replan_latency_s"] = summaryJson(e.replan_latency_s, 1.0, hide, false);
+  j["complete_check_time_ms"] = summaryJson(checkCpu(e), 1e3, hide, true, true);
   std::map<std::string, int> statuses;
   for (const PlanCallRecord& c : e.plan_calls) ++statuses[c.status];
   Json st = Json::object();
@@ -139,12 +164,14 @@ std::optional<double> ExploreRecord::statMean(const std::string& name) const {
 double ExploreRecord::computeCpu_s() const {
   double sum = 0.0;
   for (const PlanCallRecord& c : plan_calls) sum += c.cpu_s;
+  for (const PlanCallRecord& c : complete_checks) sum += c.cpu_s;
   return sum;
 }
 
 double ExploreRecord::charged_s() const {
   double sum = 0.0;
   for (const PlanCallRecord& c : plan_calls) sum += c.charged_s;
+  for (const PlanCallRecord& c : complete_checks) sum += c.charged_s;
   return sum;
 }
 
@@ -219,24 +246,12 @@ std::string timingJson(const RunRecord& r) {
   j["plan_time_ms"] = summaryJson(callCpu(e, false), 1e3, false, true, true);
   j["replan_time_ms"] = summaryJson(callCpu(e, true), 1e3, false, true, true);
   j["replan_latency_s"] = summaryJson(e.replan_latency_s, 1.0, false, true, true);
+  j["complete_check_time_ms"] = summaryJson(checkCpu(e), 1e3, false, true, true);
   j["session_cpu_s"] = {{"tracker", number(e.tracker_cpu_s)},
                         {"integrate", number(e.integrate_cpu_s)},
                         {"esdf", number(e.esdf_cpu_s)}};
-  Json calls = Json::array();
-  for (const PlanCallRecord& c : e.plan_calls) {
-    Json call = {{"time_s", number(c.time_s)},
-                 {"replan", c.replan},
-                 {"status", c.status},
-                 {"cpu_ms", number(c.cpu_s * 1e3)},
-                 {"charged_s", number(c.charged_s)}};
-    if (!c.stats.empty()) {
-      Json stats = Json::object();
-      for (const auto& [name, value] : c.stats) stats[name] = number(value);
-      call["stats"] = stats;
-    }
-    calls.push_back(call);
-  }
-  j["plan_calls"] = calls;
+  j["plan_calls"] = callsJson(e.plan_calls);
+  j["complete_checks"] = callsJson(e.complete_checks);
   return j.dump(2) + "\n";
 }
 

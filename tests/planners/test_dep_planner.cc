@@ -11,6 +11,7 @@
 
 #include "../planning/planning_maps.h"
 #include "../planning/scripted_obstacles.h"
+#include "dep/core/clock.h"
 #include "dep/core/config_error.h"
 #include "dep/geometry/trajectory_time.h"
 #include "dep/map/esdf.h"
@@ -205,6 +206,125 @@ TEST(DepPlanner, CompletesWhenLittleOfTheReachableSpaceIsUnknown) {
   const PlanningResult r = planAt(known - 1e-6);
   EXPECT_EQ(r.status, PlanningStatus::kComplete) << r.message;
   EXPECT_NE(r.message.find("144 voxels left"), std::string::npos) << r.message;
+}
+
+TEST(DepPlanner, TheInFlightCheckTakesTheCensusStopWithoutTouchingThePlan) {
+  // The hall of the test above, with its 144-voxel pocket.
+  World w({Vec3(6, 4, 1.5)}, 100.0);
+  const VoxelIndex lo = w.map.lattice().indexOf(Vec3(3.1, 3.5, 1.1));
+  for (int x = 0; x < 6; ++x)
+    for (int y = 0; y < 6; ++y)
+      for (int z = 0; z < 4; ++z) w.map.setState(lo + VoxelIndex(x, y, z), VoxelState::kUnknown);
+  w.esdf->recompute(w.map);
+  const double known =
+      censusReachable(w.map, Vec3(6, 4, 1.5), Vec3(0.2, 0.2, 0.15)).knownFraction();
+  const auto stat = [](const PlanningResult& r, const std::string& name) {
+    for (const auto& [n, v] : r.stats) {
+      if (n == name) return v;
+    }
+    return -1.0;
+  };
+  DepParams p = noRefine();
+  p.min_goal_gain = 1.0;
+  p.complete_known_fraction = known - 1e-6;
+  DepPlanner done(p);
+  done.setup(w.context);
+  const PlanningResult c = done.checkComplete(requestAt(Vec3(6, 4, 1.5)));
+  EXPECT_EQ(c.status, PlanningStatus::kComplete) << c.message;
+  EXPECT_NE(c.message.find("144 voxels left, in flight"), std::string::npos) << c.message;
+  EXPECT_EQ(stat(c, "region_unknown"), 144.0);
+  EXPECT_EQ(stat(c, "known_voxels"), static_cast<double>(w.map.knownCount()));
+
+  // Asking for more than is known: not complete (the census is still reported), and a plan()
+  // after any number of checks is the plan() without them.
+  p.complete_known_fraction = 0.5 * (known + 1.0);
+  const auto planned = [&](int checks) {
+    w.rng = Rng(7);  // both planners sample the same stream
+    DepPlanner planner(p);
+    planner.setup(w.context);
+    for (int i = 0; i < checks; ++i) {
+      const PlanningResult r = planner.checkComplete(requestAt(Vec3(6, 4, 1.5)));
+      EXPECT_NE(r.status, PlanningStatus::kComplete) << r.message;
+      EXPECT_EQ(stat(r, "region_unknown"), 144.0);
+    }
+    return planner.plan(requestAt(Vec3(6, 4, 1.5)), {});
+  };
+  const PlanningResult a = planned(0);
+  const PlanningResult b = planned(3);
+  ASSERT_EQ(a.status, PlanningStatus::kTrajectory) << a.message;
+  ASSERT_EQ(b.status, PlanningStatus::kTrajectory) << b.message;
+  ASSERT_EQ(a.trajectory.waypoints.size(), b.trajectory.waypoints.size());
+  for (std::size_t i = 0; i < a.trajectory.waypoints.size(); ++i) {
+    EXPECT_EQ(a.trajectory.waypoints[i].position_m, b.trajectory.waypoints[i].position_m) << i;
+    EXPECT_EQ(a.trajectory.waypoints[i].yaw_rad, b.trajectory.waypoints[i].yaw_rad) << i;
+  }
+  // Outside the bounds there is nothing to say.
+  DepPlanner outside(p);
+  outside.setup(w.context);
+  const PlanningResult o = outside.checkComplete(requestAt(Vec3(20, 4, 1.5)));
+  EXPECT_NE(o.status, PlanningStatus::kComplete);
+  EXPECT_TRUE(o.stats.empty());
+}
+
+TEST(DepPlanner, TheSlowGrowthStopWaitsForAWindowWithoutGrowth) {
+  // The hall with its 144-voxel pocket; the estimate is below complete_known_fraction (1) but at
+  // slow_known_fraction. Growth is counted from mapUpdated() calls stamped with the clock.
+  World w({Vec3(6, 4, 1.5)}, 100.0);
+  const VoxelIndex lo = w.map.lattice().indexOf(Vec3(3.1, 3.5, 1.1));
+  for (int x = 0; x < 6; ++x)
+    for (int y = 0; y < 6; ++y)
+      for (int z = 0; z < 4; ++z) w.map.setState(lo + VoxelIndex(x, y, z), VoxelState::kUnknown);
+  w.esdf->recompute(w.map);
+  const ReachableCensus census = censusReachable(w.map, Vec3(6, 4, 1.5), Vec3(0.2, 0.2, 0.15));
+  SimClock clock;
+  w.context.clock = &clock;
+  DepParams p = noRefine();
+  p.complete_known_fraction = 1.0;
+  p.slow_known_fraction = census.knownFraction() - 0.001;
+  p.slow_window_s = 5.0;
+  // 24 newly known voxels are more than this, none is less.
+  p.slow_growth = 12.0 / static_cast<double>(census.region);
+  DepPlanner planner(p);
+  planner.setup(w.context);
+  const auto checkAt = [&](double t) {
+    clock.reset(t);
+    return planner.checkComplete(requestAt(Vec3(6, 4, 1.5), 0.0, t));
+  };
+  const auto updateAt = [&](double t) {
+    clock.reset(t);
+    planner.mapUpdated(MapUpdate{});
+  };
+  updateAt(0.0);
+  updateAt(2.0);
+  // The history does not reach back a window yet.
+  EXPECT_NE(checkAt(4.0).status, PlanningStatus::kComplete);
+  // 24 voxels of the pocket become known at t = 5.5 (the estimate stays above the bar).
+  updateAt(5.0);
+  clock.reset(5.5);
+  for (int x = 0; x < 6; ++x)
+    for (int y = 0; y < 4; ++y) w.map.setState(lo + VoxelIndex(x, y, 0), VoxelState::kFree);
+  planner.mapUpdated(MapUpdate{});
+  updateAt(8.0);
+  // From 5 s (before the growth) to 10 s: 24 voxels, too many.
+  const PlanningResult grew = checkAt(10.0);
+  EXPECT_NE(grew.status, PlanningStatus::kComplete) << grew.message;
+  // From 5.5 s to 10.5 s: none.
+  const PlanningResult still = checkAt(10.5);
+  EXPECT_EQ(still.status, PlanningStatus::kComplete) << still.message;
+  EXPECT_NE(still.message.find("grew by 0 voxels in the last 5 s"), std::string::npos)
+      << still.message;
+  // plan() takes the same stop.
+  const PlanningResult planned = planner.plan(requestAt(Vec3(6, 4, 1.5), 0.0, 10.5), {});
+  EXPECT_EQ(planned.status, PlanningStatus::kComplete) << planned.message;
+  // Off (slow_known_fraction 0): no stop.
+  p.slow_known_fraction = 0.0;
+  DepPlanner off(p);
+  off.setup(w.context);
+  clock.reset(0.0);
+  off.mapUpdated(MapUpdate{});
+  clock.reset(20.0);
+  EXPECT_NE(off.checkComplete(requestAt(Vec3(6, 4, 1.5), 0.0, 20.0)).status,
+            PlanningStatus::kComplete);
 }
 
 TEST(DepPlanner, TheClosedCensusEndsARunOnlyWhereWhatItSealedOffIsDark) {
@@ -906,6 +1026,17 @@ TEST(DepPlanner, ParamsRoundTripAndErrorsNameTheField) {
     expectRejected("unseen_goal_factor", value, "unseen_goal_factor");
   for (const char* name : {"unseen_known_min", "unseen_known_max", "unseen_open_gap"})
     for (const char* value : {"-0.1", "1.5", "nan"}) expectRejected(name, value, name);
+  p.slow_known_fraction = 0.9;
+  p.slow_growth = 0.01;
+  p.slow_window_s = 30.0;
+  const DepParams slow = DepParams::fromParams(p.toParams());
+  EXPECT_DOUBLE_EQ(slow.slow_known_fraction, 0.9);
+  EXPECT_DOUBLE_EQ(slow.slow_growth, 0.01);
+  EXPECT_DOUBLE_EQ(slow.slow_window_s, 30.0);
+  for (const char* name : {"slow_known_fraction", "slow_growth"})
+    for (const char* value : {"-0.1", "1.5", "nan"}) expectRejected(name, value, name);
+  for (const char* value : {"0", "-1", "nan"})
+    expectRejected("slow_window_s", value, "slow_window_s");
 }
 
 }  // namespace

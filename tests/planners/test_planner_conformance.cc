@@ -1,7 +1,8 @@
 // Conformance suite every built-in planner passes (DEP now, the baselines as they arrive):
 // typed statuses, trajectories that start at the robot and fly only known-free space, stable
-// behaviour after clear() + setup(), determinism, prompt return when told to stop, and
-// ConfigError for unknown parameters. The Oracle is not in it: it flies the true free space, not
+// behaviour after clear() + setup(), determinism, prompt return when told to stop, an in-flight
+// completion check that neither ends a fresh run nor changes its plan, and ConfigError for
+// unknown parameters. The Oracle is not in it: it flies the true free space, not
 // the known one, and needs a ground-truth view; test_oracle_planner.cc covers it.
 
 #include <gtest/gtest.h>
@@ -115,6 +116,31 @@ TEST_P(PlannerConformance, ReturnsWhenToldToStop) {
       planner->plan(Fixture::request(), TerminationCondition([] { return true; }));
   // Any typed status is acceptable; it must come back (this test would hang otherwise).
   EXPECT_FALSE(std::string(toString(r.status)).empty());
+}
+
+TEST_P(PlannerConformance, TheInFlightCheckDoesNotEndAFreshRunNorChangeItsPlan) {
+  // Most of the hall is unknown: no planner may call it complete, and asking must not change
+  // the plan that follows.
+  std::vector<Pose> plain;
+  for (const bool ask : {false, true}) {
+    Fixture f;
+    auto planner = builtins().create(GetParam(), {});
+    planner->setup(f.context);
+    if (ask) {
+      const PlanningResult c = planner->checkComplete(Fixture::request());
+      EXPECT_NE(c.status, PlanningStatus::kComplete) << c.message;
+    }
+    const PlanningResult r = planner->plan(Fixture::request(), {});
+    ASSERT_EQ(r.status, PlanningStatus::kTrajectory) << r.message;
+    if (!ask) {
+      plain = r.trajectory.waypoints;
+      continue;
+    }
+    ASSERT_EQ(r.trajectory.waypoints.size(), plain.size());
+    for (std::size_t i = 0; i < plain.size(); ++i) {
+      EXPECT_EQ(r.trajectory.waypoints[i].position_m, plain[i].position_m) << i;
+    }
+  }
 }
 
 TEST_P(PlannerConformance, UnknownParameterIsAConfigError) {

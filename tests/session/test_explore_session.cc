@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -45,6 +46,7 @@ struct CallLog {
     Vec3 position_m;
   };
   std::vector<Call> calls;
+  std::vector<Call> checks;  // in-flight completion checks
   [[nodiscard]] int replans() const {
     int n = 0;
     for (const Call& c : calls) n += c.replan ? 1 : 0;
@@ -93,6 +95,15 @@ class GoalPlanner final : public ExplorationPlanner {
                {"goal_index", static_cast<double>(next_)}};
     return r;
   }
+  // Complete from complete_after_s on (never by default).
+  PlanningResult checkComplete(const PlanningRequest& request) override {
+    log_->checks.push_back({request.time_s, request.replan, request.current_trajectory != nullptr,
+                            request.current.position_m});
+    PlanningResult r;
+    r.stats = {{"check_index", static_cast<double>(log_->checks.size())}};
+    if (request.time_s >= complete_after_s) r.status = PlanningStatus::kComplete;
+    return r;
+  }
   void clear() override { next_ = 0; }
   void plannerData(PlannerData& data) const override {
     data = {};
@@ -109,6 +120,7 @@ class GoalPlanner final : public ExplorationPlanner {
     return p;
   }
   bool skip_on_replan = false;
+  double complete_after_s = std::numeric_limits<double>::infinity();
 
  private:
   static constexpr double kReached_m = 0.15;
@@ -142,6 +154,7 @@ struct Fixture {
   bool dynamic = true;
   PlanningStatus replan_answer = PlanningStatus::kNoSafePath;
   bool skip_on_replan = false;
+  double complete_after_s = std::numeric_limits<double>::infinity();
   std::shared_ptr<CallLog> log = std::make_shared<CallLog>();
   PlannerRegistry registry;
 
@@ -150,6 +163,7 @@ struct Fixture {
       params.requireAllUsed("goals");
       auto p = std::make_unique<GoalPlanner>(goals, dynamic, replan_answer, log);
       p->skip_on_replan = skip_on_replan;
+      p->complete_after_s = complete_after_s;
       return p;
     });
     registry.add("no_progress", "never progresses", [this](const ParamSet& params) {
@@ -215,6 +229,53 @@ TEST(ExploreSession, CompletesAfterTheScriptedGoalsAndCoverageGrows) {
   EXPECT_EQ(r.effective_params.peek("goals.goal_count").value_or(""), "3");
   EXPECT_TRUE(r.effective_params.has("tracker.gate_m"));
   EXPECT_EQ(r.planner_data.nodes.size(), 3u);
+}
+
+TEST(ExploreSession, TheInFlightCompletionCheckEndsTheRunMidTrip) {
+  // The scripted planner says it is complete from t = 9 s on when asked in flight. The start
+  // scan takes 7.9 s and the first 4 m leg several seconds more, so the run ends during it.
+  Fixture f;
+  f.complete_after_s = 9.0;
+  ExploreOptions o = options("goals");
+  o.params.set("session.complete_check_period_s", "1.5");
+  const ExploreResult r = runExploration(room(), f.registry, o);
+  const RunRecord& rec = r.record;
+  EXPECT_EQ(rec.status, "complete");
+  ASSERT_TRUE(rec.explore->exploration_time_s.has_value());
+  // Asked at the latest one period after 9 s; applied once the fixed 0.05 s charge has passed.
+  EXPECT_GE(*rec.explore->exploration_time_s, 9.0);
+  EXPECT_LE(*rec.explore->exploration_time_s, 9.0 + 1.5 + 0.05 + 0.1);
+  EXPECT_EQ(rec.explore->iterations, 1);  // the first leg's plan only
+  EXPECT_GT((rec.trajectory.back().pose.position_m - f.goals.front()).norm(), 0.3);
+  // Checks only in flight (with the trajectory flown), a period apart at least.
+  ASSERT_GE(f.log->checks.size(), 2u);
+  EXPECT_GT(f.log->checks.front().time_s, f.log->calls.front().time_s);
+  for (std::size_t i = 0; i < f.log->checks.size(); ++i) {
+    EXPECT_TRUE(f.log->checks[i].had_trajectory) << i;
+    EXPECT_FALSE(f.log->checks[i].replan) << i;
+    if (i > 0) {
+      EXPECT_GE(f.log->checks[i].time_s - f.log->checks[i - 1].time_s, 1.5 - 1e-9);
+    }
+  }
+  ASSERT_EQ(rec.explore->complete_checks.size(), f.log->checks.size());
+  EXPECT_EQ(rec.explore->complete_checks.back().status, "complete");
+  EXPECT_EQ(rec.explore->complete_checks.front().status, "no_progress");
+  EXPECT_DOUBLE_EQ(rec.explore->complete_checks.back().charged_s, 0.05);
+  const auto j = nlohmann::json::parse(metricsJson(rec, "{}"));
+  EXPECT_EQ(j["complete_check_time_ms"]["count"], f.log->checks.size());
+  const auto t = nlohmann::json::parse(timingJson(rec));
+  ASSERT_EQ(t["complete_checks"].size(), f.log->checks.size());
+  EXPECT_EQ(t["complete_checks"][0]["stats"]["check_index"], 1);
+
+  // With the check off the planner is never asked, and the run ends after the last goal.
+  Fixture g;
+  g.complete_after_s = 9.0;
+  o.params.set("session.complete_check_period_s", "0");
+  const ExploreResult s = runExploration(room(), g.registry, o);
+  EXPECT_TRUE(g.log->checks.empty());
+  EXPECT_EQ(s.record.status, "complete");
+  EXPECT_EQ(s.record.explore->iterations, 4);
+  EXPECT_GT(*s.record.explore->exploration_time_s, *rec.explore->exploration_time_s + 5.0);
 }
 
 TEST(ExploreSession, StopsAtTheTimeLimit) {
@@ -439,6 +500,14 @@ TEST(ExploreSession, BadParametersNameTheKeyAndSource) {
   o.params.set("session.max_failed_plans", "0");  // out of range
   e = errorOf(sc, f.registry, o);
   EXPECT_NE(e.find("session.max_failed_plans"), std::string::npos) << e;
+
+  for (const char* bad : {"-1", "nan"}) {
+    o = options("goals");
+    o.params.set("session.complete_check_period_s", bad, "p.yaml:8");
+    e = errorOf(sc, f.registry, o);
+    EXPECT_NE(e.find("session.complete_check_period_s"), std::string::npos) << e;
+    EXPECT_NE(e.find("p.yaml:8"), std::string::npos) << e;
+  }
 
   o = options("goals");
   o.params.set("goals.bogus", "1", "p.yaml:7");  // reaches the planner's factory

@@ -148,6 +148,15 @@ class ExplorationPlanner {
   /// before the next plan()), so an incremental planner can flag what the change affects. The
   /// update is only valid during the call. Default: nothing.
   virtual void mapUpdated(const MapUpdate& update) { (void)update; }
+  /// In-flight completion check: called by the session every session.complete_check_period_s
+  /// of simulated time while a trajectory is being flown, so that a run whose map is finished
+  /// partway through a long trip ends there rather than at the trip's end. Returns kComplete
+  /// (with a message) to end the run, anything else to fly on. Must be cheap next to plan() and
+  /// must not change what later plan() calls do. Default: never complete (kNoProgress).
+  virtual PlanningResult checkComplete(const PlanningRequest& request) {
+    (void)request;
+    return {};
+  }
   /// The parameters in effect (defaults included), as dotted keys without the planner prefix, for
   /// metrics and reports. Default: none.
   [[nodiscard]] virtual ParamSet effectiveParams() const { return {}; }

@@ -70,6 +70,11 @@ struct SessionParams {
   /// Fewer newly known voxels than this between two failed plans counts as "no map growth",
   /// default 10 (sensor noise alone may add a few voxels per scan).
   int min_growth_voxels = 10;
+  /// While a trajectory is flown, ask the planner every this many simulated seconds whether
+  /// exploration is already complete (ExplorationPlanner::checkComplete), so a run may end
+  /// mid-trip; 0 = never, default 0. Off by default: with DEP it saved 1 % of the flight time for
+  /// 0.4 points of coverage, and more runs ended late (docs/dep-planner.md).
+  double complete_check_period_s = 0.0;
 
   /// Throws ConfigError naming the field (prefixed by `prefix`).
   void validate(const std::string& prefix = "session") const;

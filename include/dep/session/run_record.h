@@ -81,6 +81,8 @@ struct ExploreRecord {
   /// session asked for a replan (see the static re-check in explore_session.cc).
   int blocked_trajectories = 0;
   std::vector<PlanCallRecord> plan_calls;  ///< every plan() call in order
+  /// Every in-flight completion check (ExplorationPlanner::checkComplete) in order.
+  std::vector<PlanCallRecord> complete_checks;
   /// Per threat answered with a command (new trajectory or stop): simulated time from the frame
   /// the threat was first detected to the command [s].
   std::vector<double> replan_latency_s;
@@ -108,9 +110,9 @@ struct ExploreRecord {
 
   /// Mean of the planner stat `name`, if it was ever reported.
   [[nodiscard]] std::optional<double> statMean(const std::string& name) const;
-  /// Total measured planner CPU time over all calls [s].
+  /// Total measured planner CPU time over all plan() calls and completion checks [s].
   [[nodiscard]] double computeCpu_s() const;
-  /// Total simulated time charged for planning [s].
+  /// Total simulated time charged for planning and completion checks [s].
   [[nodiscard]] double charged_s() const;
 };
 

@@ -50,6 +50,9 @@ void visit(DepParams& p, const FieldVisitor& v) {
   v.real("low_yield_fraction", p.low_yield_fraction);
   v.real("low_yield_radius_m", p.low_yield_radius_m);
   v.real("complete_known_fraction", p.complete_known_fraction);
+  v.real("slow_known_fraction", p.slow_known_fraction);
+  v.real("slow_growth", p.slow_growth);
+  v.real("slow_window_s", p.slow_window_s);
   v.integer("census_close_voxels", p.census_close_voxels);
   v.flag("census_close_feet", p.census_close_feet);
   v.flag("census_close_tops", p.census_close_tops);
@@ -158,6 +161,9 @@ void DepParams::validate(const std::string& prefix) const {
   if (!(complete_known_fraction >= 0.0 && complete_known_fraction <= 1.0))
     throw ConfigError(f + "complete_known_fraction",
                       "must be in [0, 1], got " + text(complete_known_fraction));
+  requireInRange(slow_known_fraction, 0.0, 1.0, f + "slow_known_fraction");
+  requireInRange(slow_growth, 0.0, 1.0, f + "slow_growth");
+  requirePositive(slow_window_s, f + "slow_window_s");
   requireFinite(census_dark_fraction, f + "census_dark_fraction");
   if (!(census_dark_fraction >= 0.0 && census_dark_fraction <= 1.0))
     throw ConfigError(f + "census_dark_fraction",

@@ -107,6 +107,7 @@ void DepPlanner::clear() {
   trace_.clear();
   trace_reach_.clear();
   trace_sure_.clear();
+  known_history_.clear();
   stats_ = {};
 }
 
@@ -126,6 +127,13 @@ bool DepPlanner::dead(NodeId id) const {
 void DepPlanner::mapUpdated(const MapUpdate& update) {
   if (!ready_) return;
   recordPeople();
+  if (context_.clock != nullptr && params_.slow_known_fraction > 0.0) {
+    const double now = context_.clock->now_s();
+    known_history_.emplace_back(now, context_.map->knownCount());
+    // Keep the newest entry at or before the window's start, and everything after it.
+    while (known_history_.size() > 1 && known_history_[1].first <= now - params_.slow_window_s)
+      known_history_.pop_front();
+  }
   if (roadmap_.nodeCount() == 0 || update.empty()) return;
   gain_->markNodesAffectedBy(roadmap_, update);
   // An edge was free when it was made; only a voxel turning occupied (or back) can change that.
@@ -978,6 +986,95 @@ PlanningResult DepPlanner::plan(const PlanningRequest& request, const Terminatio
   return r;
 }
 
+DepPlanner::CensusEstimate DepPlanner::takeCensus(const Vec3& robot_m, ReachableCensus& census) {
+  CensusOptions census_options;
+  census_options.close_unknown_voxels = params_.census_close_voxels;
+  census_options.close_feet = params_.census_close_feet;
+  census_options.close_tops = params_.census_close_tops;
+  census_options.open_keeps_columns = !params_.census_guard_columns;
+  census_options.report_sealed = true;
+  census = censusReachable(*context_.map, robot_m, 0.5 * context_.robot.size_m, census_scratch_,
+                           census_options);
+  // The closing may only end a run where what it cut off is dark, space no ray has entered (the
+  // inside of a solid, the outside of a tunnel); where the camera has seen into it (a passage
+  // whose mouth narrowed), the open census has the say.
+  const bool dark = static_cast<double>(census.sealed_free) <=
+                    params_.census_dark_fraction * static_cast<double>(census.sealed);
+  CensusEstimate est;
+  est.closed = dark && census.knownFraction() > census.openKnownFraction();
+  est.known_fraction = est.closed ? census.knownFraction() : census.openKnownFraction();
+  return est;
+}
+
+std::optional<std::int64_t> DepPlanner::recentGrowth(double now_s) const {
+  const double from = now_s - params_.slow_window_s;
+  // The newest entry at or before the window's start.
+  auto it = std::upper_bound(known_history_.begin(), known_history_.end(), from,
+                             [](double t, const auto& e) { return t < e.first; });
+  if (it == known_history_.begin()) return std::nullopt;
+  return context_.map->knownCount() - std::prev(it)->second;
+}
+
+std::optional<PlanningResult> DepPlanner::censusStop(const ReachableCensus& census,
+                                                     const CensusEstimate& estimate,
+                                                     double now_s) const {
+  if (!census.valid) return std::nullopt;
+  PlanningResult r;
+  r.status = PlanningStatus::kComplete;
+  const std::int64_t region = estimate.closed ? census.region : census.open_region;
+  if (params_.slow_known_fraction > 0.0 && estimate.known_fraction >= params_.slow_known_fraction &&
+      estimate.known_fraction < params_.complete_known_fraction) {
+    const std::optional<std::int64_t> grown = recentGrowth(now_s);
+    if (grown && static_cast<double>(*grown) < params_.slow_growth * static_cast<double>(region)) {
+      char line[240];
+      std::snprintf(line, sizeof(line),
+                    "%.1f %% of the reachable space is known (at least %.1f %%%s) and the map "
+                    "grew by %lld voxels in the last %.0f s (less than %.2f %% of the region)",
+                    100.0 * estimate.known_fraction, 100.0 * params_.slow_known_fraction,
+                    estimate.closed ? ", unseen gaps in surfaces closed" : "",
+                    static_cast<long long>(*grown), params_.slow_window_s,
+                    100.0 * params_.slow_growth);
+      r.message = line;
+      return r;
+    }
+  }
+  if (!(params_.complete_known_fraction > 0.0 &&
+        estimate.known_fraction >= params_.complete_known_fraction)) {
+    return std::nullopt;
+  }
+  char line[200];
+  std::snprintf(line, sizeof(line),
+                "%.1f %% of the reachable space is known (at least %.1f %%%s); %lld voxels left",
+                100.0 * estimate.known_fraction, 100.0 * params_.complete_known_fraction,
+                estimate.closed ? ", unseen gaps in surfaces closed" : "",
+                static_cast<long long>(estimate.closed ? census.unknown : census.open_unknown));
+  r.message = line;
+  return r;
+}
+
+PlanningResult DepPlanner::checkComplete(const PlanningRequest& request) {
+  if (!ready_) throw std::logic_error("DepPlanner::checkComplete before setup()");
+  if (params_.complete_known_fraction <= 0.0 ||
+      !context_.map->bounds().contains(request.current.position_m)) {
+    return {};
+  }
+  ReachableCensus census;
+  const CensusEstimate est = takeCensus(request.current.position_m, census);
+  std::optional<PlanningResult> done = censusStop(census, est, request.time_s);
+  PlanningResult r = done ? *done : PlanningResult{};
+  if (done) r.message += ", in flight";
+  if (census.valid) {
+    r.stats = {{"known_voxels", static_cast<double>(context_.map->knownCount())},
+               {"region", static_cast<double>(census.region)},
+               {"region_unknown", static_cast<double>(census.unknown)},
+               {"open_region", static_cast<double>(census.open_region)},
+               {"open_region_unknown", static_cast<double>(census.open_unknown)},
+               {"sealed", static_cast<double>(census.sealed)},
+               {"sealed_free", static_cast<double>(census.sealed_free)}};
+  }
+  return r;
+}
+
 PlanningResult DepPlanner::explore(const PlanningRequest& request,
                                    const TerminationCondition& stop) {
   PlanningResult r;
@@ -1015,35 +1112,10 @@ PlanningResult DepPlanner::explore(const PlanningRequest& request,
   }
   // What the map says is left. Most of a run's last per cent comes in long trips for a few
   // voxels each; when the map says little is left, stop rather than fly them.
-  CensusOptions census_options;
-  census_options.close_unknown_voxels = params_.census_close_voxels;
-  census_options.close_feet = params_.census_close_feet;
-  census_options.close_tops = params_.census_close_tops;
-  census_options.open_keeps_columns = !params_.census_guard_columns;
-  census_options.report_sealed = true;
-  const ReachableCensus& census = stats_.census =
-      censusReachable(*context_.map, request.current.position_m, 0.5 * context_.robot.size_m,
-                      census_scratch_, census_options);
-  // The closing may only end a run where what it cut off is dark, space no ray has entered (the
-  // inside of a solid, the outside of a tunnel); where the camera has seen into it (a passage
-  // whose mouth narrowed), the open census has the say. This estimate also gates the smaller
-  // goals below.
-  const bool dark = static_cast<double>(census.sealed_free) <=
-                    params_.census_dark_fraction * static_cast<double>(census.sealed);
-  const bool closed = dark && census.knownFraction() > census.openKnownFraction();
-  const double estimate = closed ? census.knownFraction() : census.openKnownFraction();
-  if (params_.complete_known_fraction > 0.0 && census.valid &&
-      estimate >= params_.complete_known_fraction) {
-    r.status = PlanningStatus::kComplete;
-    char line[200];
-    std::snprintf(line, sizeof(line),
-                  "%.1f %% of the reachable space is known (at least %.1f %%%s); %lld voxels left",
-                  100.0 * estimate, 100.0 * params_.complete_known_fraction,
-                  closed ? ", unseen gaps in surfaces closed" : "",
-                  static_cast<long long>(closed ? census.unknown : census.open_unknown));
-    r.message = line;
-    return r;
-  }
+  const ReachableCensus& census = stats_.census;
+  const CensusEstimate est = takeCensus(request.current.position_m, stats_.census);
+  const double estimate = est.known_fraction;
+  if (std::optional<PlanningResult> done = censusStop(census, est, request.time_s)) return *done;
   // 1. Roadmap.
   std::vector<NodeId> added;
   stats_.new_nodes = grow(request.current.position_m, stop, added);

@@ -127,6 +127,16 @@ struct DepParams {
   /// within 0.5-2 points below the true coverage in 8 of 12 scenarios, and far below it where
   /// unseen surfaces open the flood to the space behind them, so there it never fires).
   double complete_known_fraction = 0.955;
+  /// The slow-growth stop (not in the paper): also complete once the estimate is at least
+  /// slow_known_fraction and the map grew by fewer voxels than slow_growth times the census
+  /// region over the last slow_window_s of simulated time. The last few per cent of a map come
+  /// slowly, a voxel here and there on long trips; when the map says it is nearly done and the
+  /// camera has stopped finding anything, the run ends (docs/dep-planner.md). The fraction in
+  /// [0, 1] (0 turns the rule off), the growth in [0, 1], the window > 0 s; defaults 0 (off),
+  /// 0.003 and 20 s.
+  double slow_known_fraction = 0.0;
+  double slow_growth = 0.003;
+  double slow_window_s = 20.0;
   /// The census takes unknown voxels within this many voxels of an occupied one as occupied
   /// (CensusOptions::close_unknown_voxels), in [0, 10], default 1: an unseen patch of a floor or
   /// a wall no more than two voxels across then does not open the inside of a solid to the

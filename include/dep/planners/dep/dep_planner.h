@@ -4,6 +4,7 @@
 /// fast replanning through the roadmap around moving obstacles.
 
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <string>
@@ -62,6 +63,9 @@ class DepPlanner final : public ExplorationPlanner {
   /// std::invalid_argument for a missing map, collision checker or rng.
   void setup(const PlanningContext& context) override;
   PlanningResult plan(const PlanningRequest& request, const TerminationCondition& stop) override;
+  /// The census stop of plan() (complete_known_fraction), taken in flight: kComplete when the
+  /// reachable space from the current position is known enough. Touches no roadmap state.
+  PlanningResult checkComplete(const PlanningRequest& request) override;
   void clear() override;
   void plannerData(PlannerData& data) const override;
   [[nodiscard]] PlannerSpecs specs() const override;
@@ -146,6 +150,21 @@ class DepPlanner final : public ExplorationPlanner {
   [[nodiscard]] bool threatened(const std::vector<Pose>& waypoints,
                                 const PlanningRequest& request) const;
   PlanningResult explore(const PlanningRequest& request, const TerminationCondition& stop);
+  // The census from `robot_m` into `census`, and the estimate of the known fraction the stop and
+  // the smaller goals read: the open census, or the closed one where what it sealed is dark.
+  struct CensusEstimate {
+    double known_fraction = 0.0;
+    bool closed = false;  // the closed census's figure
+  };
+  CensusEstimate takeCensus(const Vec3& robot_m, ReachableCensus& census);
+  // kComplete with its message if `estimate` reaches complete_known_fraction, or the slow-growth
+  // stop (slow_known_fraction) fires at `now_s`.
+  [[nodiscard]] std::optional<PlanningResult> censusStop(const ReachableCensus& census,
+                                                         const CensusEstimate& estimate,
+                                                         double now_s) const;
+  // Voxels the map made known over the slow_window_s before `now_s`, if the history reaches
+  // back that far.
+  [[nodiscard]] std::optional<std::int64_t> recentGrowth(double now_s) const;
   PlanningResult replan(const PlanningRequest& request);
   PlanningResult evade(const PlanningRequest& request, const ShortestPathTree& tree);
   PlanningResult finish(const PlanningRequest& request, Candidate best, bool goal = true);
@@ -178,7 +197,9 @@ class DepPlanner final : public ExplorationPlanner {
   bool head_swept_ = false;             // headFill has visited the whole grid once
   std::vector<Vec3> last_path_m_;       // waypoints of the last trajectory
   CensusScratch census_scratch_;        // buffers of the per-iteration ReachableCensus
-  double last_explore_s_ = -1e300;      // request time of the last exploration iteration
+  // (simulated time, map known count) after every map update, back to slow_window_s and one more.
+  std::deque<std::pair<double, std::int64_t>> known_history_;
+  double last_explore_s_ = -1e300;  // request time of the last exploration iteration
   std::vector<Pose> last_unrefined_;
   std::vector<NodeId> last_candidates_;
   bool people_seen_ = false;
