@@ -327,6 +327,90 @@ TEST(DepPlanner, TheSlowGrowthStopWaitsForAWindowWithoutGrowth) {
             PlanningStatus::kComplete);
 }
 
+TEST(DepPlanner, ARoomNoEdgeReachesIsJoinedThroughItsDoor) {
+  // Two rooms split by a wall (x 5.8-6.2) with a 0.6 m door (y 2.8-3.4, z 0.4-2.0). The far room is
+  // known up to x 9 and unknown beyond, its nodes would see a lot. The first plan is made while
+  // the door is still unknown: both rooms get nodes, and no edge crosses the wall. Then the door
+  // is seen free. New nodes join the roadmap, old ones are not joined again, and a straight edge
+  // through the door needs both ends within 0.1 m of its axis: the far room's nodes stay an
+  // island, as the rooms office seed 10 never entered.
+  const auto plan = [](bool link) {
+    const Aabb bounds{Vec3(0, 0, 0), Vec3(12, 6, 3)};
+    OccupancyMap map{OccupancyMapParams{}, bounds};
+    const VoxelBlockRange& range = map.range();
+    const auto inDoor = [](const Vec3& c) {
+      return c.y() > 2.8 && c.y() < 3.4 && c.z() > 0.4 && c.z() < 2.0;
+    };
+    const auto setAll = [&](bool door_seen) {
+      for (std::int64_t k = 0; k < range.count(); ++k) {
+        const VoxelIndex i = range.fromLinear(k);
+        const VoxelIndex l = i - range.min;
+        const Vec3 c = map.lattice().center(i);
+        const bool shell = l.x() == 0 || l.y() == 0 || l.z() == 0 || l.x() == range.dims.x() - 1 ||
+                           l.y() == range.dims.y() - 1 || l.z() == range.dims.z() - 1;
+        const bool wall = c.x() > 5.8 && c.x() < 6.2;
+        VoxelState state = c.x() > 9.0 ? VoxelState::kUnknown : VoxelState::kFree;
+        if (shell || (wall && !inDoor(c))) state = VoxelState::kOccupied;
+        if (wall && inDoor(c) && !door_seen) state = VoxelState::kUnknown;
+        map.setState(i, state);
+      }
+    };
+    setAll(false);
+    Esdf esdf(map);
+    esdf.recompute(map);
+    const CollisionChecker collision(map, RobotParams{}, CollisionParams{}, &esdf);
+    Rng rng(11);
+    ScriptedObstacles obstacles;
+    PlanningContext context;
+    context.map = &map;
+    context.esdf = &esdf;
+    context.collision = &collision;
+    context.obstacles = &obstacles;
+    context.rng = &rng;
+    context.bounds = bounds;
+    DepParams p = noRefine();
+    p.link_islands = link;
+    DepPlanner planner(p);
+    planner.setup(context);
+    (void)planner.plan(requestAt(Vec3(2.5, 3, 1.2)), {});
+    setAll(true);
+    esdf.recompute(map);
+    PlanningResult r = planner.plan(requestAt(Vec3(2.5, 3, 1.2), 0.0, 1.0), {});
+    PlannerData data;
+    planner.plannerData(data);
+    std::size_t far = 0;
+    for (const PlannerData::Node& n : data.nodes) far += n.position_m.x() > 6.2 ? 1 : 0;
+    EXPECT_GT(far, 5u) << "the far room has roadmap nodes";
+    r.stats.emplace_back("test_nodes", static_cast<double>(data.nodes.size()));
+    return r;
+  };
+  const auto nodes = [](const PlanningResult& r) {
+    for (const auto& [name, value] : r.stats) {
+      if (name == "test_nodes") return value;
+    }
+    return -1.0;
+  };
+  const PlanningResult alone = plan(false);
+  EXPECT_EQ(alone.status, PlanningStatus::kComplete) << alone.message;
+  const PlanningResult joined = plan(true);
+  ASSERT_EQ(joined.status, PlanningStatus::kTrajectory) << joined.message;
+  EXPECT_GT(joined.trajectory.waypoints.back().position_m.x(), 6.2);
+  // Through the door: consecutive waypoints on either side of the wall, crossing inside it.
+  bool through = false;
+  const auto& w = joined.trajectory.waypoints;
+  for (std::size_t i = 1; i < w.size(); ++i) {
+    const Vec3 a = w[i - 1].position_m;
+    const Vec3 b = w[i].position_m;
+    if ((a.x() - 6.0) * (b.x() - 6.0) > 0.0) continue;
+    const Vec3 x = a + (b - a) * ((6.0 - a.x()) / (b.x() - a.x()));
+    through = through || (std::abs(x.y() - 3.1) < 0.15 && x.z() > 0.5 && x.z() < 1.9);
+  }
+  EXPECT_TRUE(through);
+  // A few chains of a few nodes each (the nearest targets; chains share nodes), not one per
+  // far node.
+  EXPECT_LT(nodes(joined) - nodes(alone), 30.0);
+}
+
 TEST(DepPlanner, TheClosedCensusEndsARunOnlyWhereWhatItSealedOffIsDark) {
   // The hall is known but for the inside of a solid block (x 8-11 m), whose west face has an
   // unseen 3 x 3 voxel patch: the open census floods in through it (the inside is a fifth of the
@@ -993,6 +1077,20 @@ TEST(DepPlanner, ParamsRoundTripAndErrorsNameTheField) {
   EXPECT_DOUBLE_EQ(q.d_min_m, 0.7);
   EXPECT_EQ(q.optimizer.box_half_m, Vec3(0.2, 0.3, 0.1));
   EXPECT_FALSE(q.refine);
+  // Table I: the defaults but for lambda0.
+  const DepParams paper = DepParams::paper();
+  EXPECT_DOUBLE_EQ(paper.lambda0, 0.5);
+  EXPECT_DOUBLE_EQ(DepParams{}.lambda0, 0.25);
+  EXPECT_DOUBLE_EQ(paper.d_min_m, 0.8);
+  EXPECT_DOUBLE_EQ(paper.d_max_m, 1.5);
+  EXPECT_EQ(paper.n_max, 50);
+  EXPECT_DOUBLE_EQ(paper.lambda_replan, 0.8);
+  DepParams lambda_only = DepParams{};
+  lambda_only.lambda0 = 0.5;
+  const ParamSet a = lambda_only.toParams();
+  const ParamSet b = paper.toParams();
+  ASSERT_EQ(a.keys(), b.keys());
+  for (const std::string& key : a.keys()) EXPECT_EQ(a.peek(key), b.peek(key)) << key;
   ParamSet bad;
   bad.set("d_mni_m", "1", "p.yaml:3");
   try {

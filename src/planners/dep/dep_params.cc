@@ -51,6 +51,7 @@ void visit(DepParams& p, const FieldVisitor& v) {
   v.real("low_yield_radius_m", p.low_yield_radius_m);
   v.real("complete_known_fraction", p.complete_known_fraction);
   v.real("slow_known_fraction", p.slow_known_fraction);
+  v.flag("link_islands", p.link_islands);
   v.real("slow_growth", p.slow_growth);
   v.real("slow_window_s", p.slow_window_s);
   v.integer("census_close_voxels", p.census_close_voxels);
@@ -112,7 +113,11 @@ void PeopleParams::validate(const std::string& prefix) const {
   if (trace_extend_m < 0.0) throw ConfigError(f + "trace_extend_m", "must be >= 0");
 }
 
-DepParams DepParams::paper() { return DepParams{}; }
+DepParams DepParams::paper() {
+  DepParams p;
+  p.lambda0 = 0.5;
+  return p;
+}
 
 void DepParams::validate(const std::string& prefix) const {
   const std::string f = prefix.empty() ? "" : prefix + ".";

@@ -15,6 +15,7 @@
 #include "dep/map/reachable_census.h"
 #include "dep/planners/motion_checks.h"
 #include "dep/planning/collision_checker.h"
+#include "dep/planning/free_space_search.h"
 #include "dep/planning/obstacle_predictor.h"
 #include "dep/planning/profile_check.h"
 
@@ -832,6 +833,98 @@ int DepPlanner::bridge(const ShortestPathTree& tree) {
   return edges;
 }
 
+int DepPlanner::linkIslands(const ShortestPathTree& tree, const Vec3& robot_m, double now_s,
+                            double floor) {
+  // A room seen through a door can hold nodes that no edge joins to the rest: straight edges
+  // through a door the map shows 0.8 m wide need both ends within 0.15 m of its axis.
+  // Such nodes are never evaluated (only reachable ones are), so nothing marks them as worth a
+  // trip (office seed 10 left two rooms unentered for 3600 s). Evaluate them here, and join
+  // those worth a goal by the robot box's shortest path through known free space.
+  std::vector<NodeId> targets;
+  for (const RoadmapNode& n : roadmap_.nodes()) {
+    const auto i = static_cast<std::size_t>(n.id);
+    if (tree.reachable(n.id) || dead_[i] || zeroed_[i]) continue;
+    if (!n.evaluated || n.needs_update) evaluate(n.id, now_s);
+    if (roadmap_.node(n.id).gain >= floor && goalAllowed(n.id)) targets.push_back(n.id);
+  }
+  if (targets.empty()) return 0;
+  const VoxelLattice& lattice = context_.map->lattice();
+  std::vector<std::pair<VoxelIndex, NodeId>> goals;
+  for (NodeId id : targets) goals.emplace_back(lattice.indexOf(roadmap_.node(id).position_m), id);
+  // The nearest few targets by path (the search settles them in that order): the next iteration
+  // links more if these are not enough, and chains stay few.
+  constexpr int kMaxLinks = 3;
+  int linked = 0;
+  std::vector<char> found(goals.size(), 0);
+  const FreeSpaceSearch search(*tight_, robot_m, [&](const VoxelIndex& v, double) {
+    for (std::size_t k = 0; k < goals.size(); ++k) {
+      if (!found[k] && goals[k].first == v && linked < kMaxLinks) {
+        found[k] = 1;
+        ++linked;
+      }
+    }
+    return linked == kMaxLinks || linked == static_cast<int>(goals.size());
+  });
+  int edges = 0;
+  const auto link = [&](NodeId a, NodeId b) {
+    if (a == b || roadmap_.hasEdge(a, b)) return;
+    const EdgeState state = checkEdge(roadmap_.node(a).position_m, roadmap_.node(b).position_m);
+    if (state == EdgeState::kBlocked) return;
+    roadmap_.addEdge(a, b);
+    edge_state_[static_cast<std::size_t>(a)].push_back(state);
+    edge_state_[static_cast<std::size_t>(b)].push_back(state);
+    ++edges;
+  };
+  std::vector<NodeId> added;
+  for (std::size_t k = 0; k < goals.size(); ++k) {
+    if (!found[k]) continue;
+    std::vector<Vec3> path = search.pathTo(goals[k].first);
+    path.push_back(roadmap_.node(goals[k].second).position_m);
+    path = shortcutPath(*tight_, path);
+    // A chain of nodes at the path's corners (segments longer than d_max split), from the first
+    // corner after the start to the target; the first corner joins the roadmap through connect().
+    std::optional<NodeId> previous;
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      const Vec3 from = path[i - 1];
+      const int pieces =
+          std::max(1, static_cast<int>(std::ceil((path[i] - from).norm() / params_.d_max_m)));
+      for (int s = 1; s <= pieces; ++s) {
+        const Vec3 p = from + (path[i] - from) * (static_cast<double>(s) / pieces);
+        NodeId id = goals[k].second;
+        if (i + 1 < path.size() || s < pieces) {
+          // A live node this close (an earlier chain's) serves, if the step to it is free.
+          std::optional<NodeId> near;
+          for (const Neighbor& nb : roadmap_.index().radius(p, kChainReuse_m)) {
+            if (dead_[static_cast<std::size_t>(nb.id)]) continue;
+            if (previous && checkEdge(roadmap_.node(*previous).position_m,
+                                      roadmap_.node(nb.id).position_m) == EdgeState::kBlocked)
+              continue;
+            near = nb.id;
+            break;
+          }
+          if (near) {
+            id = *near;
+          } else {
+            id = addNode(p);
+            added.push_back(id);
+          }
+        }
+        if (previous) link(*previous, id);
+        previous = id;
+      }
+    }
+  }
+  edges += connect(added);
+  char line[160];
+  std::snprintf(line, sizeof(line),
+                "dep: joined %zu of %zu unreachable goal nodes by %zu new nodes and %d edges",
+                static_cast<std::size_t>(std::count(found.begin(), found.end(), 1)), goals.size(),
+                added.size(), edges);
+  context_.log.debug(line);
+  stats_.islands_linked += static_cast<int>(std::count(found.begin(), found.end(), 1));
+  return edges;
+}
+
 // --- Trajectory generation (Eq. 2-3) ---
 
 DepPlanner::Candidate DepPlanner::makeCandidate(const ShortestPathTree& tree, NodeId goal,
@@ -934,6 +1027,7 @@ PlanningResult DepPlanner::finish(const PlanningRequest& request, Candidate best
   r.stats.emplace_back("tight_search", stats_.tight ? 1.0 : 0.0);
   r.stats.emplace_back("low_yield", stats_.low_yield ? 1.0 : 0.0);
   r.stats.emplace_back("unseen_goals", stats_.unseen_goals ? 1.0 : 0.0);
+  r.stats.emplace_back("islands_linked", static_cast<double>(stats_.islands_linked));
   // A trajectory to a goal (a replan's too) is an outing for the low-yield rule; an escape is not.
   outing_.active = goal;
   if (goal) {
@@ -1144,6 +1238,12 @@ PlanningResult DepPlanner::explore(const PlanningRequest& request,
     }
     return best;
   };
+  // Where the gain rule would end the run, smaller goals may be worth a trip (below).
+  const bool smaller_goals = census.valid && estimate >= params_.unseen_known_min &&
+                             estimate < params_.unseen_known_max &&
+                             census.openKnownFraction() >= estimate - params_.unseen_open_gap;
+  const double lowest_floor =
+      smaller_goals ? params_.unseen_goal_factor * params_.min_goal_gain : params_.min_goal_gain;
   ShortestPathTree tree = search(request, false);
   double max_gain = 0.0;
   if (tree.size() != 0) {
@@ -1153,6 +1253,15 @@ PlanningResult DepPlanner::explore(const PlanningRequest& request,
   if (max_gain < params_.min_goal_gain) {
     ShortestPathTree tight = search(request, true);
     if (tight.size() != 0 && bridge(tight) > 0) tight = search(request, true);
+    if (tight.size() != 0 && params_.link_islands) {
+      updateGains(tight, request.time_s, stop);
+      // Islands are what no edge joins, not what people cut off for now.
+      if (reachableMaxGain(tight) < params_.min_goal_gain &&
+          linkIslands(search(request, true, false), request.current.position_m, request.time_s,
+                      lowest_floor) > 0) {
+        tight = search(request, true);
+      }
+    }
     if (tight.size() != 0) {
       updateGains(tight, request.time_s, stop);
       const double tight_gain = reachableMaxGain(tight);
@@ -1192,10 +1301,8 @@ PlanningResult DepPlanner::explore(const PlanningRequest& request,
   // unseen, smaller goals are worth a trip (a passage seen end-on promises little to any node).
   // The estimate is the one the stop reads.
   goal_floor_ = params_.min_goal_gain;
-  if (max_gain < params_.min_goal_gain && census.valid && estimate >= params_.unseen_known_min &&
-      estimate < params_.unseen_known_max &&
-      census.openKnownFraction() >= estimate - params_.unseen_open_gap) {
-    goal_floor_ = params_.unseen_goal_factor * params_.min_goal_gain;
+  if (max_gain < params_.min_goal_gain && smaller_goals) {
+    goal_floor_ = lowest_floor;
     // The update rule refreshes stale gains only down to min_goal_gain; refresh the rest that
     // may now be goals, so that none is chosen on an old gain.
     for (const RoadmapNode& n : roadmap_.nodes()) {

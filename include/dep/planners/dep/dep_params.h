@@ -62,7 +62,8 @@ struct EvadeParams {
   void validate(const std::string& prefix) const;
 };
 
-/// Every setting of DepPlanner. Defaults are the paper's values (Table I) where it gives one.
+/// Every setting of DepPlanner. Defaults are the paper's values (Table I) where it gives one,
+/// except lambda0 (0.25; Table I's 0.5 is in paper()).
 struct DepParams {
   // --- Incremental roadmap (Alg. 1-2) ---
   double d_min_m = 0.8;  ///< minimum distance between nodes [m], default 0.8 (Table I)
@@ -92,7 +93,11 @@ struct DepParams {
   double zero_gain = 10.0;
 
   // --- Trajectory generation (Eq. 2-3) ---
-  double lambda0 = 0.5;        ///< goal candidates: Gain >= lambda * Gain_max, default 0.5
+  /// Goal candidates: Gain >= lambda0 * Gain_max; default 0.25, not Table I's 0.5 (paper()):
+  /// with 0.5 a room's last pockets drop out of the candidates as soon as a far frontier promises
+  /// twice their gain, and the robot flies back for them later. With the island links, 0.25 ended
+  /// 120 of 120 runs complete at 0.955 or more, sooner in 9 of 12 scenarios (docs/dep-planner.md).
+  double lambda0 = 0.25;
   double lambda_replan = 0.8;  ///< lambda when replanning around moving obstacles, default 0.8
   /// Nodes with a gain below this are never goals; when no reachable node reaches it the
   /// exploration is complete. Default 400 weighted voxels (about 3 m^3 of unknown space, or 100
@@ -127,6 +132,12 @@ struct DepParams {
   /// within 0.5-2 points below the true coverage in 8 of 12 scenarios, and far below it where
   /// unseen surfaces open the flood to the space behind them, so there it never fires).
   double complete_known_fraction = 0.955;
+  /// Where nothing reachable is worth a goal, even through narrow doors, evaluate the nodes no
+  /// edge joins to the robot's part of the roadmap (a room seen through a door no straight edge
+  /// passes), and join those worth a goal by the bare robot box's shortest path through known
+  /// free space before the run is called complete (not in the paper; docs/dep-planner.md).
+  /// Default true.
+  bool link_islands = true;
   /// The slow-growth stop (not in the paper): also complete once the estimate is at least
   /// slow_known_fraction and the map grew by fewer voxels than slow_growth times the census
   /// region over the last slow_window_s of simulated time. The last few per cent of a map come
@@ -204,7 +215,7 @@ struct DepParams {
   EvadeParams evade;    ///< how escapes are scored (not in the paper)
   PeopleParams people;  ///< exposure pricing once people are seen (not in the paper)
 
-  /// The paper's Table I values (identical to the defaults).
+  /// The defaults with the paper's Table I values: lambda0 0.5 (the only default that differs).
   static DepParams paper();
   /// Throws ConfigError naming the field (prefixed by `prefix`).
   void validate(const std::string& prefix = "dep") const;

@@ -36,6 +36,7 @@ struct DepIterationStats {
   bool tight = false;            ///< the path needs the bare robot box (no safety margin) somewhere
   bool low_yield = false;        ///< the trajectory just finished fell short (the low-yield rule)
   bool unseen_goals = false;     ///< goals below min_goal_gain taken: much is unseen (census)
+  int islands_linked = 0;        ///< unreachable goal nodes joined by linkIslands()
   bool judged = false;           ///< the trajectory just finished was judged (reached its goal)
   double outing_gain = 0.0;      ///< the path gain it was chosen for
   double outing_revealed = 0.0;  ///< voxels it made known
@@ -120,6 +121,11 @@ class DepPlanner final : public ExplorationPlanner {
   [[nodiscard]] bool goalAllowed(NodeId id) const;
   void buryNodes();
   int bridge(const ShortestPathTree& tree);
+  // Nodes no edge joins to the robot's part of the roadmap with a gain of at least `floor`:
+  // chains of new nodes along free-space paths (bare box) from the robot to them. Returns the
+  // edges added.
+  int linkIslands(const ShortestPathTree& tree, const Vec3& robot_m, double now_s, double floor);
+  static constexpr double kChainReuse_m = 0.3;  // a chain takes a live node this close
   // A short step to where the bare box fits, when no node can be reached (see docs/dep-planner.md).
   [[nodiscard]] std::optional<Vec3> unstick(const PlanningRequest& request) const;
   /// A trajectory to unstick()'s spot, counted against kMaxUnsticks; nothing if there is no such
