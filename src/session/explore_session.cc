@@ -435,13 +435,19 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
   constexpr double kObstacleWait_s = 0.5;
   std::int64_t known_at_failure = -1;  // map.knownCount() at the last failure
 
-  auto callPlanner = [&](bool replan, bool blocked = false) {
+  // The vehicle's state now, and the trajectory it is flying (if any).
+  auto requestNow = [&]() {
     PlanningRequest request;
     request.current = vehicle.pose();
     request.velocity_mps = vehicle.velocity_mps();
     request.time_s = sim.now_s();
-    request.replan = replan;
     request.current_trajectory = flying_trajectory && !vehicle.idle() ? &current : nullptr;
+    return request;
+  };
+
+  auto callPlanner = [&](bool replan, bool blocked = false) {
+    PlanningRequest request = requestNow();
+    request.replan = replan;
     const TerminationCondition stop =
         deterministic ? TerminationCondition()
                       : TerminationCondition::cpuBudget(sp.session.plan_budget_s);
@@ -470,13 +476,8 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
     const double now = sim.now_s();
     if (now + kTimeEps < next_check_s) return;
     next_check_s = now + period;
-    PlanningRequest request;
-    request.current = vehicle.pose();
-    request.velocity_mps = vehicle.velocity_mps();
-    request.time_s = now;
-    request.current_trajectory = &current;
     const double cpu0 = threadCpuTime_s();
-    PlanningResult r = planner->checkComplete(request);
+    PlanningResult r = planner->checkComplete(requestNow());
     const double cpu_s = threadCpuTime_s() - cpu0;
     const double charged_s = charger.charge(cpu_s);
     ex.complete_checks.push_back({now, false, toString(r.status), cpu_s, charged_s, r.stats});

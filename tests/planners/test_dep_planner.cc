@@ -82,6 +82,17 @@ DepParams noRefine() {
   return p;
 }
 
+// Makes a 6 x 6 x 4 voxel pocket (1.2 x 1.2 x 0.8 m, 144 voxels) of the hall unknown, in sight
+// of its centre; returns the pocket's lowest corner.
+VoxelIndex openPocket(World& w) {
+  const VoxelIndex lo = w.map.lattice().indexOf(Vec3(3.1, 3.5, 1.1));
+  for (int x = 0; x < 6; ++x)
+    for (int y = 0; y < 6; ++y)
+      for (int z = 0; z < 4; ++z) w.map.setState(lo + VoxelIndex(x, y, z), VoxelState::kUnknown);
+  w.esdf->recompute(w.map);
+  return lo;
+}
+
 TEST(DepPlanner, RoadmapObeysSamplingAndConnectionRules) {
   World w({Vec3(3, 4, 1.2), Vec3(8, 4, 1.2)});
   DepPlanner planner(noRefine());
@@ -181,11 +192,7 @@ TEST(DepPlanner, CompletesWhenLittleOfTheReachableSpaceIsUnknown) {
   // Everything known but a 1.2 x 1.2 x 0.8 m pocket of open space (144 voxels, 0.4 % of the
   // 12 x 8 x 3 m hall) that the robot at the hall's centre sees into.
   World w({Vec3(6, 4, 1.5)}, 100.0);
-  const VoxelIndex lo = w.map.lattice().indexOf(Vec3(3.1, 3.5, 1.1));
-  for (int x = 0; x < 6; ++x)
-    for (int y = 0; y < 6; ++y)
-      for (int z = 0; z < 4; ++z) w.map.setState(lo + VoxelIndex(x, y, z), VoxelState::kUnknown);
-  w.esdf->recompute(w.map);
+  openPocket(w);
   const ReachableCensus census = censusReachable(w.map, Vec3(6, 4, 1.5), Vec3(0.2, 0.2, 0.15));
   ASSERT_TRUE(census.valid);
   ASSERT_EQ(census.unknown, 6 * 6 * 4);
@@ -211,11 +218,7 @@ TEST(DepPlanner, CompletesWhenLittleOfTheReachableSpaceIsUnknown) {
 TEST(DepPlanner, TheInFlightCheckTakesTheCensusStopWithoutTouchingThePlan) {
   // The hall of the test above, with its 144-voxel pocket.
   World w({Vec3(6, 4, 1.5)}, 100.0);
-  const VoxelIndex lo = w.map.lattice().indexOf(Vec3(3.1, 3.5, 1.1));
-  for (int x = 0; x < 6; ++x)
-    for (int y = 0; y < 6; ++y)
-      for (int z = 0; z < 4; ++z) w.map.setState(lo + VoxelIndex(x, y, z), VoxelState::kUnknown);
-  w.esdf->recompute(w.map);
+  openPocket(w);
   const double known =
       censusReachable(w.map, Vec3(6, 4, 1.5), Vec3(0.2, 0.2, 0.15)).knownFraction();
   const auto stat = [](const PlanningResult& r, const std::string& name) {
@@ -270,11 +273,7 @@ TEST(DepPlanner, TheSlowGrowthStopWaitsForAWindowWithoutGrowth) {
   // The hall with its 144-voxel pocket; the estimate is below complete_known_fraction (1) but at
   // slow_known_fraction. Growth is counted from mapUpdated() calls stamped with the clock.
   World w({Vec3(6, 4, 1.5)}, 100.0);
-  const VoxelIndex lo = w.map.lattice().indexOf(Vec3(3.1, 3.5, 1.1));
-  for (int x = 0; x < 6; ++x)
-    for (int y = 0; y < 6; ++y)
-      for (int z = 0; z < 4; ++z) w.map.setState(lo + VoxelIndex(x, y, z), VoxelState::kUnknown);
-  w.esdf->recompute(w.map);
+  const VoxelIndex lo = openPocket(w);
   const ReachableCensus census = censusReachable(w.map, Vec3(6, 4, 1.5), Vec3(0.2, 0.2, 0.15));
   SimClock clock;
   w.context.clock = &clock;

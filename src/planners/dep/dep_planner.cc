@@ -917,11 +917,10 @@ int DepPlanner::linkIslands(const ShortestPathTree& tree, const Vec3& robot_m, d
   edges += connect(added);
   char line[160];
   std::snprintf(line, sizeof(line),
-                "dep: joined %zu of %zu unreachable goal nodes by %zu new nodes and %d edges",
-                static_cast<std::size_t>(std::count(found.begin(), found.end(), 1)), goals.size(),
-                added.size(), edges);
+                "dep: joined %d of %zu unreachable goal nodes by %zu new nodes and %d edges",
+                linked, goals.size(), added.size(), edges);
   context_.log.debug(line);
-  stats_.islands_linked += static_cast<int>(std::count(found.begin(), found.end(), 1));
+  stats_.islands_linked += linked;
   return edges;
 }
 
@@ -1253,17 +1252,15 @@ PlanningResult DepPlanner::explore(const PlanningRequest& request,
   if (max_gain < params_.min_goal_gain) {
     ShortestPathTree tight = search(request, true);
     if (tight.size() != 0 && bridge(tight) > 0) tight = search(request, true);
-    if (tight.size() != 0 && params_.link_islands) {
+    if (tight.size() != 0) {
       updateGains(tight, request.time_s, stop);
       // Islands are what no edge joins, not what people cut off for now.
-      if (reachableMaxGain(tight) < params_.min_goal_gain &&
+      if (params_.link_islands && reachableMaxGain(tight) < params_.min_goal_gain &&
           linkIslands(search(request, true, false), request.current.position_m, request.time_s,
                       lowest_floor) > 0) {
         tight = search(request, true);
+        updateGains(tight, request.time_s, stop);
       }
-    }
-    if (tight.size() != 0) {
-      updateGains(tight, request.time_s, stop);
       const double tight_gain = reachableMaxGain(tight);
       if (tight_gain > max_gain || tree.size() == 0) {
         tree = std::move(tight);
