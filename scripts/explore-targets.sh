@@ -52,4 +52,5 @@ export -f run_one
 mode_flag="${mode[*]:-}"  # bash cannot export arrays
 export out dep max_time mode_flag
 printf '%s\n' "${runs[@]}" | xargs -P "$jobs" -L 1 bash -c 'run_one $0 $1'
+python3 tools/contact_causes.py "$out"
 python3 tools/check_explore_targets.py "$out"

@@ -460,7 +460,16 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
     for (const auto& [name, value] : r.stats) ex.planner_stats[name].push_back(value);
     if (r.status == PlanningStatus::kComplete) {
       options.log.info("planner: exploration complete (" + r.message + ")");
-    } else if (r.status != PlanningStatus::kTrajectory) {
+    } else if (r.status == PlanningStatus::kTrajectory) {
+      std::string w = std::string(replan ? "replan" : "plan") + ": trajectory through";
+      char buf[64];
+      for (const Pose& p : r.trajectory.waypoints) {
+        std::snprintf(buf, sizeof buf, " (%.2f, %.2f, %.2f)", p.position_m.x(), p.position_m.y(),
+                      p.position_m.z());
+        w += buf;
+      }
+      options.log.debug(w);
+    } else {
       options.log.debug(std::string(replan ? "replan: " : "plan: ") + toString(r.status) +
                         (r.message.empty() ? "" : " (" + r.message + ")"));
     }
