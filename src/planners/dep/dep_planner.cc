@@ -7,6 +7,7 @@
 #include <numbers>
 #include <optional>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "dep/geometry/dda.h"
 #include "dep/geometry/trajectory_time.h"
@@ -426,15 +427,19 @@ int DepPlanner::connect(const std::vector<NodeId>& added) {
       if (nb.id == id || roadmap_.hasEdge(id, nb.id)) continue;
       const Vec3 q = roadmap_.node(nb.id).position_m;
       if (!sensorCondition(p, q)) continue;
-      const EdgeState state = checkEdge(p, q);
-      if (state == EdgeState::kBlocked) continue;
-      roadmap_.addEdge(id, nb.id);
-      edge_state_[static_cast<std::size_t>(id)].push_back(state);
-      edge_state_[static_cast<std::size_t>(nb.id)].push_back(state);
-      ++edges;
+      if (addCheckedEdge(id, nb.id)) ++edges;
     }
   }
   return edges;
+}
+
+bool DepPlanner::addCheckedEdge(NodeId a, NodeId b) {
+  const EdgeState state = checkEdge(roadmap_.node(a).position_m, roadmap_.node(b).position_m);
+  if (state == EdgeState::kBlocked) return false;
+  roadmap_.addEdge(a, b);
+  edge_state_[static_cast<std::size_t>(a)].push_back(state);
+  edge_state_[static_cast<std::size_t>(b)].push_back(state);
+  return true;
 }
 
 bool DepPlanner::edgeUsable(NodeId from, NodeId to, bool tight) {
@@ -821,12 +826,7 @@ int DepPlanner::bridge(const ShortestPathTree& tree) {
     for (const Neighbor& nb : roadmap_.index().radius(n.position_m, 2.0 * params_.d_max_m)) {
       const auto j = static_cast<std::size_t>(nb.id);
       if (tree.reachable(nb.id) || dead_[j] || roadmap_.hasEdge(n.id, nb.id)) continue;
-      const EdgeState state = checkEdge(n.position_m, roadmap_.node(nb.id).position_m);
-      if (state == EdgeState::kBlocked) continue;
-      roadmap_.addEdge(n.id, nb.id);
-      edge_state_[static_cast<std::size_t>(n.id)].push_back(state);
-      edge_state_[j].push_back(state);
-      ++edges;
+      if (addCheckedEdge(n.id, nb.id)) ++edges;
     }
   }
   context_.log.debug("dep: bridged the reachable roadmap with " + std::to_string(edges) + " edges");
@@ -848,17 +848,25 @@ int DepPlanner::linkIslands(const ShortestPathTree& tree, const Vec3& robot_m, d
     if (roadmap_.node(n.id).gain >= floor && goalAllowed(n.id)) targets.push_back(n.id);
   }
   if (targets.empty()) return 0;
-  const VoxelLattice& lattice = context_.map->lattice();
+  const OccupancyMap& map = *context_.map;
   std::vector<std::pair<VoxelIndex, NodeId>> goals;
-  for (NodeId id : targets) goals.emplace_back(lattice.indexOf(roadmap_.node(id).position_m), id);
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> goals_at;  // by linear voxel index
+  for (NodeId id : targets) {
+    const VoxelIndex v = map.lattice().indexOf(roadmap_.node(id).position_m);
+    if (map.contains(v)) goals_at[map.range().linear(v)].push_back(goals.size());
+    goals.emplace_back(v, id);
+  }
   // The nearest few targets by path (the search settles them in that order): the next iteration
   // links more if these are not enough, and chains stay few.
   constexpr int kMaxLinks = 3;
   int linked = 0;
   std::vector<char> found(goals.size(), 0);
   const FreeSpaceSearch search(*tight_, robot_m, [&](const VoxelIndex& v, double) {
-    for (std::size_t k = 0; k < goals.size(); ++k) {
-      if (!found[k] && goals[k].first == v && linked < kMaxLinks) {
+    if (!map.contains(v)) return false;
+    const auto at = goals_at.find(map.range().linear(v));
+    if (at == goals_at.end()) return false;
+    for (const std::size_t k : at->second) {
+      if (!found[k] && linked < kMaxLinks) {
         found[k] = 1;
         ++linked;
       }
@@ -867,13 +875,7 @@ int DepPlanner::linkIslands(const ShortestPathTree& tree, const Vec3& robot_m, d
   });
   int edges = 0;
   const auto link = [&](NodeId a, NodeId b) {
-    if (a == b || roadmap_.hasEdge(a, b)) return;
-    const EdgeState state = checkEdge(roadmap_.node(a).position_m, roadmap_.node(b).position_m);
-    if (state == EdgeState::kBlocked) return;
-    roadmap_.addEdge(a, b);
-    edge_state_[static_cast<std::size_t>(a)].push_back(state);
-    edge_state_[static_cast<std::size_t>(b)].push_back(state);
-    ++edges;
+    if (a != b && !roadmap_.hasEdge(a, b) && addCheckedEdge(a, b)) ++edges;
   };
   std::vector<NodeId> added;
   for (std::size_t k = 0; k < goals.size(); ++k) {

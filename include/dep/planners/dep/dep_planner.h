@@ -121,6 +121,8 @@ class DepPlanner final : public ExplorationPlanner {
   [[nodiscard]] bool goalAllowed(NodeId id) const;
   void buryNodes();
   int bridge(const ShortestPathTree& tree);
+  // Adds the edge a-b unless checkEdge finds it blocked, recording its state; true if added.
+  bool addCheckedEdge(NodeId a, NodeId b);
   // Nodes no edge joins to the robot's part of the roadmap with a gain of at least `floor`:
   // chains of new nodes along free-space paths (bare box) from the robot to them. Returns the
   // edges added.
