@@ -14,11 +14,17 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
+// 8 bytes: the heap's sifting dominates the search, and the map holds under 2^31 voxels.
 struct Entry {
   float dist;
-  std::int64_t k;
+  std::int32_t k;
   bool operator>(const Entry& o) const { return dist != o.dist ? dist > o.dist : k > o.k; }
 };
+
+// Per-voxel flags of one search.
+constexpr std::uint8_t kDone = 1;       // settled
+constexpr std::uint8_t kFitsKnown = 2;  // the box fit at the centre has been checked
+constexpr std::uint8_t kFits = 4;       // ... and it fits
 
 }  // namespace
 
@@ -28,20 +34,21 @@ FreeSpaceSearch::FreeSpaceSearch(const CollisionChecker& checker, const Vec3& st
   const std::int64_t n = range_.count();
   dist_.assign(static_cast<std::size_t>(n), kInf);
   parent_.assign(static_cast<std::size_t>(n), -1);
-  done_.assign(static_cast<std::size_t>(n), 0);
-  // Whether the box fits at a voxel centre: 0 unknown yet, 1 free, 2 not.
-  std::vector<std::uint8_t> fits(static_cast<std::size_t>(n), 0);
+  flags_.assign(static_cast<std::size_t>(n), 0);
   const VoxelLattice& lattice = map_.lattice();
   auto fitsAt = [&](std::int64_t k) {
-    auto& f = fits[static_cast<std::size_t>(k)];
-    if (f == 0) f = checker.isFree(lattice.center(range_.fromLinear(k))) ? 1 : 2;
-    return f == 1;
+    std::uint8_t& f = flags_[static_cast<std::size_t>(k)];
+    if ((f & kFitsKnown) == 0) {
+      const bool fits = checker.isFree(lattice.center(range_.fromLinear(k)));
+      f = static_cast<std::uint8_t>(f | kFitsKnown | (fits ? kFits : 0));
+    }
+    return (f & kFits) != 0;
   };
 
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
   const VoxelIndex s = lattice.indexOf(start);
   if (range_.contains(s) && fitsAt(range_.linear(s))) {
-    const std::int64_t k = range_.linear(s);
+    const auto k = static_cast<std::int32_t>(range_.linear(s));
     dist_[static_cast<std::size_t>(k)] = static_cast<float>((lattice.center(s) - start).norm());
     open.push({dist_[static_cast<std::size_t>(k)], k});
   } else {
@@ -60,7 +67,7 @@ FreeSpaceSearch::FreeSpaceSearch(const CollisionChecker& checker, const Vec3& st
             if (std::abs(dz) > 1) continue;
             const VoxelIndex v = s + VoxelIndex(dx, dy, dz);
             if (!range_.contains(v)) continue;
-            const std::int64_t k = range_.linear(v);
+            const auto k = static_cast<std::int32_t>(range_.linear(v));
             if (!fitsAt(k)) continue;
             const Vec3 c = lattice.center(v);
             if (ring > 1) {
@@ -84,9 +91,9 @@ FreeSpaceSearch::FreeSpaceSearch(const CollisionChecker& checker, const Vec3& st
   while (!open.empty()) {
     const Entry e = open.top();
     open.pop();
-    auto& done = done_[static_cast<std::size_t>(e.k)];
-    if (done != 0 || e.dist > dist_[static_cast<std::size_t>(e.k)]) continue;
-    done = 1;
+    std::uint8_t& flags = flags_[static_cast<std::size_t>(e.k)];
+    if ((flags & kDone) != 0 || e.dist > dist_[static_cast<std::size_t>(e.k)]) continue;
+    flags = static_cast<std::uint8_t>(flags | kDone);
     ++settled_;
     const VoxelIndex v = range_.fromLinear(e.k);
     if (stop_at && stop_at(v, e.dist)) {
@@ -102,8 +109,8 @@ FreeSpaceSearch::FreeSpaceSearch(const CollisionChecker& checker, const Vec3& st
           if (axes == 0) continue;
           const VoxelIndex w = v + VoxelIndex(dx, dy, dz);
           if (!range_.contains(w)) continue;
-          const std::int64_t k = range_.linear(w);
-          if (done_[static_cast<std::size_t>(k)] != 0) continue;
+          const auto k = static_cast<std::int32_t>(range_.linear(w));
+          if ((flags_[static_cast<std::size_t>(k)] & kDone) != 0) continue;
           const float nd = e.dist + static_cast<float>(res * std::sqrt(static_cast<double>(axes)));
           if (nd >= dist_[static_cast<std::size_t>(k)]) continue;
           if (!fitsAt(k)) continue;
@@ -134,7 +141,8 @@ FreeSpaceSearch::FreeSpaceSearch(const CollisionChecker& checker, const Vec3& st
 }
 
 bool FreeSpaceSearch::reached(const VoxelIndex& voxel) const {
-  return range_.contains(voxel) && done_[static_cast<std::size_t>(range_.linear(voxel))] != 0;
+  return range_.contains(voxel) &&
+         (flags_[static_cast<std::size_t>(range_.linear(voxel))] & kDone) != 0;
 }
 
 double FreeSpaceSearch::distance_m(const VoxelIndex& voxel) const {

@@ -77,24 +77,42 @@ TEST(GreedySetCover, MatchesTheTextbookGreedyStepForStep) {
   }
 }
 
-TEST(GreedySetCover, KeptBoundsGiveTheSameCoverAsAFreshStartWhileCoverageGrows) {
+TEST(SetCoverIndex, GivesTheFreshGreedyCoverWhileCoverageGrowsAndSetsAreRemoved) {
   Rng rng(11);
   for (int trial = 0; trial < 50; ++trial) {
     const std::size_t universe = 80;
-    const auto sets = randomSets(rng, universe, 40);
+    auto sets = randomSets(rng, universe, 40);
+    sets[0].push_back(static_cast<std::uint32_t>(universe) + 3);  // out of range: dropped
+    SetCoverIndex index(sets, universe);
     std::vector<std::uint8_t> covered(universe, 0);
-    std::vector<std::int64_t> bounds;
     for (int round = 0; round < 5; ++round) {
-      const auto kept = greedySetCover(sets, universe, 70, 2, covered, &bounds);
-      EXPECT_EQ(kept, greedySetCover(sets, universe, 70, 2, covered)) << trial << " " << round;
-      ASSERT_EQ(bounds.size(), sets.size());
-      // Coverage grows: the first chosen set's elements and a few random ones.
+      index.cover(covered);
+      const std::int64_t target = trial % 2 == 0 ? 70 : static_cast<std::int64_t>(universe);
+      const auto kept = index.greedy(target, 2);
+      EXPECT_EQ(kept, greedySetCover(sets, universe, target, 2, covered)) << trial << " " << round;
+      EXPECT_EQ(index.coveredCount(), std::count(covered.begin(), covered.end(), 1));
+      // Coverage grows (the first chosen set's elements and a few random ones), and the first
+      // chosen set is removed, as the Oracle removes a viewpoint it has flown to.
       if (!kept.empty()) {
-        for (const std::uint32_t e : sets[kept.front()]) covered[e] = 1;
+        for (const std::uint32_t e : sets[kept.front()]) {
+          if (e < universe) covered[e] = 1;
+        }
+        index.remove(kept.front());
+        EXPECT_TRUE(index.set(kept.front()).empty());
+        sets[kept.front()].clear();
       }
       for (int k = 0; k < 5; ++k) covered[static_cast<std::size_t>(rng.uniform(0.0, 80.0))] = 1;
     }
   }
+}
+
+TEST(SetCoverIndex, KeepsEachSetSortedWithoutDuplicates) {
+  const SetCoverIndex index({{3, 1, 3, 9}, {}, {2}}, 5);
+  ASSERT_EQ(index.setCount(), 3U);
+  EXPECT_EQ(std::vector<std::uint32_t>(index.set(0).begin(), index.set(0).end()),
+            (std::vector<std::uint32_t>{1, 3}));
+  EXPECT_TRUE(index.set(1).empty());
+  EXPECT_EQ(index.greedy(5, 1), (std::vector<std::size_t>{0, 2}));
 }
 
 TEST(GreedySetCover, StopsAtTheTargetAndAtTheMinimumGain) {

@@ -54,8 +54,8 @@ class FreeSpaceSearch {
   Vec3 start_;
   VoxelBlockRange range_;
   std::vector<float> dist_;           // per linear index; +inf if not reached
-  std::vector<std::int64_t> parent_;  // per linear index; -1 for sources / unreached
-  std::vector<std::uint8_t> done_;
+  std::vector<std::int32_t> parent_;  // per linear index; -1 for sources / unreached
+  std::vector<std::uint8_t> flags_;   // per linear index: settled, box fit checked, box fits
   std::optional<VoxelIndex> stopped_;
   std::size_t settled_ = 0;
 };

@@ -58,9 +58,8 @@ ParamSet OracleParams::toParams() const { return detail::writeParams(*this, visi
 std::vector<std::size_t> greedySetCover(const std::vector<std::vector<std::uint32_t>>& sets,
                                         std::size_t universe, std::int64_t target,
                                         std::int64_t min_gain,
-                                        const std::vector<std::uint8_t>& covered_in,
-                                        std::vector<std::int64_t>* bounds) {
-  // Element states: 0 uncovered, 1 covered on entry, 2 covered by a set chosen here.
+                                        const std::vector<std::uint8_t>& covered_in) {
+  // Element states: 0 uncovered, 1 covered.
   std::vector<std::uint8_t> state(universe, 0);
   std::int64_t count = 0;
   if (covered_in.size() == universe) {
@@ -71,38 +70,26 @@ std::vector<std::size_t> greedySetCover(const std::vector<std::vector<std::uint3
       }
     }
   }
-  // A set's gain now, and its gain against the entry coverage alone (the bound kept for later
-  // calls, whose coverage only grows). Duplicates count once.
+  // A set's gain now. Duplicates count once.
   std::vector<std::uint8_t> mark(universe, 0);
-  auto gainOf = [&](std::size_t i, std::int64_t& entry_gain) {
+  auto gainOf = [&](std::size_t i) {
     std::int64_t g = 0;
-    entry_gain = 0;
     for (const std::uint32_t e : sets[i]) {
       if (e >= universe || mark[e] != 0) continue;
       mark[e] = 1;
       g += state[e] == 0 ? 1 : 0;
-      entry_gain += state[e] != 1 ? 1 : 0;
     }
     for (const std::uint32_t e : sets[i]) {
       if (e < universe) mark[e] = 0;
     }
     return g;
   };
-  const bool reuse = bounds != nullptr && bounds->size() == sets.size();
-  if (bounds != nullptr && !reuse) bounds->assign(sets.size(), 0);
   // Max-heap on (gain bound, -index): a set's gain only shrinks as others are chosen, so a popped
   // set whose recomputed gain still tops the heap is the true maximum (lazy greedy).
   using Item = std::pair<std::int64_t, std::int64_t>;
   std::vector<Item> items;
   for (std::size_t i = 0; i < sets.size(); ++i) {
-    std::int64_t g = 0;
-    if (reuse) {
-      g = (*bounds)[i];
-    } else {
-      std::int64_t entry = 0;
-      g = gainOf(i, entry);
-      if (bounds != nullptr) (*bounds)[i] = entry;
-    }
+    const std::int64_t g = gainOf(i);
     if (g > 0) items.push_back({g, -static_cast<std::int64_t>(i)});
   }
   std::priority_queue<Item> heap(std::less<Item>(), std::move(items));
@@ -111,9 +98,7 @@ std::vector<std::size_t> greedySetCover(const std::vector<std::vector<std::uint3
     const auto [bound, neg] = heap.top();
     heap.pop();
     const auto i = static_cast<std::size_t>(-neg);
-    std::int64_t entry = 0;
-    const std::int64_t g = gainOf(i, entry);
-    if (bounds != nullptr) (*bounds)[i] = entry;
+    const std::int64_t g = gainOf(i);
     if (g <= 0) continue;
     if (!heap.empty() && Item{g, neg} < heap.top()) {
       heap.push({g, neg});
@@ -123,9 +108,99 @@ std::vector<std::size_t> greedySetCover(const std::vector<std::vector<std::uint3
     chosen.push_back(i);
     for (const std::uint32_t e : sets[i]) {
       if (e < universe && state[e] == 0) {
-        state[e] = 2;
+        state[e] = 1;
         ++count;
       }
+    }
+  }
+  return chosen;
+}
+
+SetCoverIndex::SetCoverIndex(std::vector<std::vector<std::uint32_t>> sets, std::size_t universe)
+    : universe_(universe), covered_(universe, 0), removed_(sets.size(), 0) {
+  if (sets.size() > std::numeric_limits<std::uint32_t>::max()) {
+    throw std::invalid_argument("SetCoverIndex: more than 2^32 sets");
+  }
+  set_begin_.reserve(sets.size() + 1);
+  set_begin_.push_back(0);
+  gain_.reserve(sets.size());
+  element_begin_.assign(universe + 1, 0);
+  std::size_t total = 0;
+  for (const std::vector<std::uint32_t>& s : sets) total += s.size();
+  elems_.reserve(total);
+  for (std::vector<std::uint32_t>& s : sets) {
+    std::sort(s.begin(), s.end());
+    s.erase(std::unique(s.begin(), s.end()), s.end());
+    s.erase(std::lower_bound(s.begin(), s.end(),
+                             static_cast<std::uint32_t>(std::min<std::size_t>(
+                                 universe, std::numeric_limits<std::uint32_t>::max()))),
+            s.end());
+    for (const std::uint32_t e : s) ++element_begin_[e + 1];
+    elems_.insert(elems_.end(), s.begin(), s.end());
+    set_begin_.push_back(elems_.size());
+    gain_.push_back(static_cast<std::int32_t>(s.size()));
+    std::vector<std::uint32_t>().swap(s);  // keep the peak memory near one copy
+  }
+  for (std::size_t e = 0; e < universe; ++e) element_begin_[e + 1] += element_begin_[e];
+  element_sets_.resize(elems_.size());
+  std::vector<std::size_t> next(element_begin_.begin(), element_begin_.end() - 1);
+  for (std::size_t i = 0; i + 1 < set_begin_.size(); ++i) {
+    for (std::size_t k = set_begin_[i]; k < set_begin_[i + 1]; ++k) {
+      element_sets_[next[elems_[k]]++] = static_cast<std::uint32_t>(i);
+    }
+  }
+}
+
+std::span<const std::uint32_t> SetCoverIndex::set(std::size_t i) const {
+  if (removed_[i] != 0) return {};
+  return {elems_.data() + set_begin_[i], set_begin_[i + 1] - set_begin_[i]};
+}
+
+void SetCoverIndex::cover(const std::vector<std::uint8_t>& covered) {
+  if (covered.size() != universe_) {
+    throw std::invalid_argument("SetCoverIndex::cover: expected one flag per element");
+  }
+  for (std::size_t e = 0; e < universe_; ++e) {
+    if (covered[e] == 0 || covered_[e] != 0) continue;
+    covered_[e] = 1;
+    ++covered_count_;
+    for (std::size_t k = element_begin_[e]; k < element_begin_[e + 1]; ++k)
+      --gain_[element_sets_[k]];
+  }
+}
+
+std::vector<std::size_t> SetCoverIndex::greedy(std::int64_t target, std::int64_t min_gain) const {
+  // Gains only fall during a cover, so the heap holds upper bounds; a popped set whose bound is
+  // its gain is the maximum (ties to the lower index, as in greedySetCover).
+  std::vector<std::int32_t> gain = gain_;
+  std::vector<std::uint8_t> taken(universe_, 0);
+  using Item = std::pair<std::int64_t, std::int64_t>;
+  std::vector<Item> items;
+  for (std::size_t i = 0; i < gain.size(); ++i) {
+    if (removed_[i] == 0 && gain[i] > 0) items.push_back({gain[i], -static_cast<std::int64_t>(i)});
+  }
+  std::priority_queue<Item> heap(std::less<Item>(), std::move(items));
+  std::int64_t count = covered_count_;
+  std::vector<std::size_t> chosen;
+  while (count < target && !heap.empty()) {
+    const auto [bound, neg] = heap.top();
+    heap.pop();
+    const auto i = static_cast<std::size_t>(-neg);
+    const std::int64_t g = gain[i];
+    if (g <= 0) continue;
+    if (g < bound) {
+      heap.push({g, neg});
+      continue;
+    }
+    if (g < min_gain) break;
+    chosen.push_back(i);
+    for (std::size_t k = set_begin_[i]; k < set_begin_[i + 1]; ++k) {
+      const std::uint32_t e = elems_[k];
+      if (covered_[e] != 0 || taken[e] != 0) continue;
+      taken[e] = 1;
+      ++count;
+      for (std::size_t m = element_begin_[e]; m < element_begin_[e + 1]; ++m)
+        --gain[element_sets_[m]];
     }
   }
   return chosen;
@@ -223,9 +298,8 @@ void OraclePlanner::clear() {
   truth_map_.reset();
   traversable_.clear();
   views_.clear();
-  seen_.clear();
+  seen_.reset();
   rows_.clear();
-  gain_bounds_.clear();
   steps_.clear();
   step_mask_.clear();
   tour_.clear();
@@ -457,6 +531,7 @@ void OraclePlanner::setup(const PlanningContext& context) {
   std::vector<std::uint32_t> stamp(observable.voxels.size(), 0);
   std::uint32_t view_stamp = 0;
   std::vector<std::uint8_t> seen_any(observable.voxels.size(), 0);
+  std::vector<std::vector<std::uint32_t>> sets;  // per view
   for (std::int64_t k = 0; k < n; ++k) {
     if (!std::isfinite(from_start[static_cast<std::size_t>(k)])) continue;
     const VoxelIndex v = range.fromLinear(k);
@@ -489,7 +564,7 @@ void OraclePlanner::setup(const PlanningContext& context) {
       std::sort(seen.begin(), seen.end());
       for (const std::uint32_t m : seen) seen_any[m] = 1;
       views_.push_back(view);
-      seen_.push_back(std::move(seen));
+      sets.push_back(std::move(seen));
     }
   }
   std::int64_t seeable = 0;
@@ -498,6 +573,7 @@ void OraclePlanner::setup(const PlanningContext& context) {
       observable.voxels.empty()
           ? 1.0
           : static_cast<double>(seeable) / static_cast<double>(observable.voxels.size());
+  seen_.emplace(std::move(sets), observable.voxels.size());
   rows_.assign(views_.size(), {});
   ready_ = true;
   buildTour(Pose{start, 0.0}, {}, false);
@@ -515,7 +591,7 @@ std::vector<std::uint8_t> OraclePlanner::knownObservable() const {
 
 std::int64_t OraclePlanner::unseenBy(std::size_t i, const std::vector<std::uint8_t>& known) const {
   std::int64_t n = 0;
-  for (const std::uint32_t m : seen_[i]) n += known[m] == 0 ? 1 : 0;
+  for (const std::uint32_t m : seen_->set(i)) n += known[m] == 0 ? 1 : 0;
   return n;
 }
 
@@ -529,8 +605,8 @@ void OraclePlanner::buildTour(const Pose& from, const std::vector<std::uint8_t>&
       everything ? 1.0 : std::max(params_.coverage_target, params_.finish_coverage);
   const auto target =
       static_cast<std::int64_t>(std::ceil(fraction * static_cast<double>(universe) - 1e-9));
-  std::vector<std::size_t> chosen =
-      greedySetCover(seen_, universe, target, params_.min_new_voxels, covered, &gain_bounds_);
+  if (covered.size() == universe) seen_->cover(covered);
+  std::vector<std::size_t> chosen = seen_->greedy(target, params_.min_new_voxels);
   // Path lengths: one Dijkstra from the robot and one from each chosen viewpoint.
   const std::vector<float> from_robot = distances(sourcesAt(from.position_m));
   std::erase_if(chosen, [&](std::size_t i) {
@@ -539,7 +615,7 @@ void OraclePlanner::buildTour(const Pose& from, const std::vector<std::uint8_t>&
   std::vector<std::uint8_t> union_cov = covered;
   if (union_cov.size() != universe) union_cov.assign(universe, 0);
   for (const std::size_t i : chosen) {
-    for (const std::uint32_t m : seen_[i]) union_cov[m] = 1;
+    for (const std::uint32_t m : seen_->set(i)) union_cov[m] = 1;
   }
   std::int64_t c = 0;
   for (const std::uint8_t u : union_cov) c += u;
@@ -601,7 +677,7 @@ void OraclePlanner::plannerData(PlannerData& data) const {
   data = {};
   for (std::size_t k = 0; k < tour_.size(); ++k) {
     data.nodes.push_back(
-        {views_[tour_[k]].pose.position_m, static_cast<double>(seen_[tour_[k]].size())});
+        {views_[tour_[k]].pose.position_m, static_cast<double>(seen_->set(tour_[k]).size())});
     if (k > 0) data.edges.emplace_back(k - 1, k);
     if (k >= next_) data.candidates.push_back(k);
   }
@@ -661,7 +737,7 @@ PlanningResult OraclePlanner::plan(const PlanningRequest& request,
     // Tried once: flown to, it shows what it will ever show (the sensor may see less than the
     // model predicts); out of reach or unsafe to fly to now, it is dropped too. Either way no
     // later cover may choose it again, so the Oracle cannot circle between viewpoints.
-    seen_[chosen].clear();
+    seen_->remove(chosen);
     const VoxelIndex goal = range.fromLinear(view.voxel);
     const FreeSpaceSearch search(*truth_checker_, here,
                                  [&](const VoxelIndex& v, double) { return v == goal; });

@@ -6,6 +6,8 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -63,13 +65,44 @@ struct OracleParams {
 /// changed. Ties go to the lower set index. Returns the chosen sets in the order chosen. Lazy
 /// evaluation: O(total set size * log sets) in practice.
 ///
-/// `bounds` (optional) carries upper bounds on each set's gain between calls whose `covered` only
-/// grows: if it has one entry per set they are used instead of evaluating every set first, and
-/// every set evaluated updates its entry with its gain against `covered` (otherwise it is filled).
 [[nodiscard]] std::vector<std::size_t> greedySetCover(
     const std::vector<std::vector<std::uint32_t>>& sets, std::size_t universe, std::int64_t target,
-    std::int64_t min_gain, const std::vector<std::uint8_t>& covered = {},
-    std::vector<std::int64_t>* bounds = nullptr);
+    std::int64_t min_gain, const std::vector<std::uint8_t>& covered = {});
+
+/// The same greedy cover, asked again and again of fixed sets while the covered elements only
+/// grow (the Oracle's map only learns). It keeps the sets in one array, the sets of each element,
+/// and each set's gain against the elements covered so far. Covering an element lowers the gains
+/// of its sets once, so a cover starts from exact gains instead of re-evaluating stale bounds, and
+/// each set it picks lowers the gains of the sets sharing its elements. greedy() equals
+/// greedySetCover() over the same sets (removed ones empty) with the elements covered so far.
+class SetCoverIndex {
+ public:
+  /// Takes the sets (elements 0..universe-1; duplicates and larger values are dropped).
+  SetCoverIndex(std::vector<std::vector<std::uint32_t>> sets, std::size_t universe);
+
+  [[nodiscard]] std::size_t setCount() const { return removed_.size(); }
+  /// Set i's elements, sorted; empty once removed.
+  [[nodiscard]] std::span<const std::uint32_t> set(std::size_t i) const;
+  /// Marks every element with covered[e] != 0 as covered (size universe). Covered elements stay
+  /// covered: a 0 for one already covered is ignored.
+  void cover(const std::vector<std::uint8_t>& covered);
+  /// Set i is never chosen again and reads back empty.
+  void remove(std::size_t i) { removed_[i] = 1; }
+  /// Greedy picks, as greedySetCover(sets, universe, target, min_gain, covered so far).
+  [[nodiscard]] std::vector<std::size_t> greedy(std::int64_t target, std::int64_t min_gain) const;
+  [[nodiscard]] std::int64_t coveredCount() const { return covered_count_; }
+
+ private:
+  std::size_t universe_;
+  std::vector<std::size_t> set_begin_;  // set i: elems_[set_begin_[i], set_begin_[i + 1])
+  std::vector<std::uint32_t> elems_;
+  std::vector<std::size_t> element_begin_;  // element e: element_sets_[element_begin_[e], ...)
+  std::vector<std::uint32_t> element_sets_;
+  std::vector<std::int32_t> gain_;  // per set: elements not covered yet
+  std::vector<std::uint8_t> covered_;
+  std::vector<std::uint8_t> removed_;
+  std::int64_t covered_count_ = 0;
+};
 
 /// An open tour through nodes 0..n-1 that starts at node 0 (the robot) and visits every node once,
 /// on the symmetric cost matrix `cost` (n x n, row-major): nearest neighbour from node 0, then
@@ -162,12 +195,11 @@ class OraclePlanner : public ExplorationPlanner {
     std::int64_t offset;   // linear index offset
     std::uint32_t length;  // 1000 per voxel
   };
-  std::vector<Step> steps_;                // the 26 neighbour steps, shortest first
-  std::vector<std::uint32_t> step_mask_;   // per voxel: the steps allowed from it (bit per step)
-  std::vector<std::int64_t> gain_bounds_;  // greedySetCover bounds, valid while the map grows
+  std::vector<Step> steps_;               // the 26 neighbour steps, shortest first
+  std::vector<std::uint32_t> step_mask_;  // per voxel: the steps allowed from it (bit per step)
   std::vector<View> views_;
-  std::vector<std::vector<std::uint32_t>> seen_;  // per view: observable positions, sorted
-  std::vector<std::vector<float>> rows_;          // per view: viewRow() cache (empty: not yet)
+  std::optional<SetCoverIndex> seen_;     // per view: the observable positions it sees
+  std::vector<std::vector<float>> rows_;  // per view: viewRow() cache (empty: not yet)
   double candidate_coverage_ = 0.0;
   double precompute_cpu_s_ = 0.0;
   bool reported_precompute_ = false;
