@@ -19,6 +19,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -235,12 +236,16 @@ int runBenchCommand(const ChildGlobals& g, const BenchArgs& a) {
   for (const auto& o : spec.overrides) dep::applyParamOverride(params, o);
   (void)dep::readSessionParams(params);
   std::map<std::string, dep::BenchPlanner> planners;
+  std::set<std::string> maybe_seed_free;
   for (const auto& name : spec.planners) {
     const dep::BenchPlanner p = dep::resolveBenchPlanner(name, registry);
     dep::ParamSet with = params;
     for (const auto& o : p.overrides) dep::applyParamOverride(with, o);
     dep::checkParamGroups(with, p.planner, registry);
-    (void)registry.create(p.planner, with.sub(p.planner));
+    const auto made = registry.create(p.planner, with.sub(p.planner));
+    // Deterministic episodes of such a planner may not depend on the seed (the camera must be
+    // noise-free too, which only the episode knows): its other seeds wait for the first.
+    if (spec.deterministic && !made->specs().draws_random) maybe_seed_free.insert(name);
     planners.emplace(name, p);
   }
 
@@ -269,7 +274,7 @@ int runBenchCommand(const ChildGlobals& g, const BenchArgs& a) {
 
   const auto all = dep::shardRuns(dep::expandRuns(spec), shard);
   std::vector<dep::BenchRun> todo;
-  for (const auto& r : all) {
+  for (const auto& r : dep::leadsFirst(all)) {
     if (!dep::runFinished(dep::runDirectory(out, r))) todo.push_back(r);
   }
   const std::size_t skipped = all.size() - todo.size();
@@ -282,13 +287,56 @@ int runBenchCommand(const ChildGlobals& g, const BenchArgs& a) {
   const fs::path exe = selfExecutable();
   const auto t0 = Clock::now();
   std::map<pid_t, Child> running;
-  std::size_t next = 0;
   std::size_t done = 0;
   std::vector<std::string> failed;
   double episode_wall_sum = 0.0;
-  while (next < todo.size() || !running.empty()) {
-    while (next < todo.size() && running.size() < static_cast<std::size_t>(a.jobs)) {
-      const dep::BenchRun& run = todo[next++];
+  std::size_t copied = 0;
+  const auto progress = [&](const std::string& what, double wall, const std::string& result) {
+    const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+    const double ran = static_cast<double>(done - copied);
+    const double remaining = static_cast<double>(todo.size() - done);
+    const double eta = ran > 0.0
+                           ? episode_wall_sum / ran * remaining /
+                                 static_cast<double>(std::min<std::size_t>(a.jobs, todo.size()))
+                           : 0.0;
+    const int width = 24;
+    const int filled =
+        static_cast<int>(width * static_cast<double>(done) / static_cast<double>(todo.size()));
+    std::fprintf(stderr, "[%s%s] %zu/%zu  elapsed %s  eta %s  %s (%.0f s wall): %s\n",
+                 std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(), done,
+                 todo.size(), clockText(elapsed).c_str(), clockText(eta).c_str(), what.c_str(),
+                 wall, result.c_str());
+  };
+  std::vector<dep::BenchRun> pending = todo;
+  // The next episode to start: the first pending one, except that a possibly seed-independent one
+  // waits while another seed of it runs (it may then be copied instead).
+  const auto startable = [&]() -> std::optional<std::size_t> {
+    for (std::size_t i = 0; i < pending.size(); ++i) {
+      const dep::BenchRun& r = pending[i];
+      const bool waits =
+          maybe_seed_free.count(r.planner) != 0 &&
+          std::any_of(running.begin(), running.end(), [&](const auto& kv) {
+            return kv.second.run.scenario == r.scenario && kv.second.run.planner == r.planner;
+          });
+      if (!waits) return i;
+    }
+    return std::nullopt;
+  };
+  while (!pending.empty() || !running.empty()) {
+    while (running.size() < static_cast<std::size_t>(a.jobs)) {
+      const std::optional<std::size_t> pick = startable();
+      if (!pick) break;
+      const dep::BenchRun run = pending[*pick];
+      pending.erase(pending.begin() + static_cast<std::ptrdiff_t>(*pick));
+      // Every seed gives a seed-independent run: copy the one already done.
+      if (const auto from = dep::seedIndependentSource(out, run)) {
+        dep::replicateRun(out, run, *from);
+        ++done;
+        ++copied;
+        progress(fs::relative(dep::runDirectory(out, run), out / "runs").generic_string(), 0.0,
+                 "copied from seed " + std::to_string(*from) + " (seed-independent)");
+        continue;
+      }
       Child c{run, {}, dep::runDirectory(out, run), Clock::now()};
       c.partial = c.final_dir;
       c.partial += ".partial";
@@ -297,6 +345,7 @@ int runBenchCommand(const ChildGlobals& g, const BenchArgs& a) {
       const pid_t pid = spawnEpisode(exe, g, spec, planners.at(run.planner), run, c.partial);
       running.emplace(pid, std::move(c));
     }
+    if (running.empty()) continue;  // every episode started so far was a copy
     int status = 0;
     const pid_t pid = waitpid(-1, &status, 0);
     if (pid < 0) {
@@ -333,18 +382,13 @@ int runBenchCommand(const ChildGlobals& g, const BenchArgs& a) {
       result = "FAILED (" + why + "), log " + (c.partial / "log.txt").string() + ":\n" +
                lastLines(c.partial / "log.txt", 5);
     }
-    const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
-    const double remaining = static_cast<double>(todo.size() - done);
-    const double eta = episode_wall_sum / static_cast<double>(done) * remaining /
-                       static_cast<double>(std::min<std::size_t>(a.jobs, todo.size()));
-    const int width = 24;
-    const int filled =
-        static_cast<int>(width * static_cast<double>(done) / static_cast<double>(todo.size()));
-    std::fprintf(stderr, "[%s%s] %zu/%zu  elapsed %s  eta %s  %s (%.0f s wall): %s\n",
-                 std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(), done,
-                 todo.size(), clockText(elapsed).c_str(), clockText(eta).c_str(),
-                 fs::relative(c.final_dir, out / "runs").generic_string().c_str(), wall,
-                 result.c_str());
+    progress(fs::relative(c.final_dir, out / "runs").generic_string(), wall, result);
+  }
+  if (copied > 0) {
+    std::fprintf(stderr,
+                 "dep bench: %zu episodes were copies of seed-independent runs (planners that "
+                 "draw nothing at random, noise-free camera, deterministic compute)\n",
+                 copied);
   }
   if (!a.no_report) {
     ReportArgs r;

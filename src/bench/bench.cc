@@ -161,6 +161,80 @@ bool runFinished(const std::filesystem::path& run_dir) {
   return std::filesystem::is_regular_file(run_dir / "metrics.json", ec);
 }
 
+std::vector<BenchRun> leadsFirst(const std::vector<BenchRun>& runs) {
+  std::set<std::pair<std::string, std::string>> groups;
+  std::vector<BenchRun> leads;
+  std::vector<BenchRun> rest;
+  for (const BenchRun& r : runs) {
+    (groups.insert({r.scenario, r.planner}).second ? leads : rest).push_back(r);
+  }
+  leads.insert(leads.end(), rest.begin(), rest.end());
+  return leads;
+}
+
+std::optional<std::uint64_t> seedIndependentSource(const std::filesystem::path& out,
+                                                   const BenchRun& run) {
+  namespace fs = std::filesystem;
+  const fs::path planner_dir = runDirectory(out, run).parent_path();
+  std::error_code ec;
+  if (!fs::is_directory(planner_dir, ec)) return std::nullopt;
+  std::optional<std::uint64_t> best;
+  for (const auto& entry : fs::directory_iterator(planner_dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::uint64_t seed = std::stoull(name);
+    if (seed == run.seed || (best && *best < seed) || !runFinished(entry.path())) continue;
+    try {
+      const Json m = Json::parse(readFile(entry.path() / "metrics.json"));
+      // A copy is not a source: copies of copies would hide where the run came from.
+      if (m.value("seed_independent", false) && !m.contains("replicated_from_seed")) best = seed;
+    } catch (const nlohmann::json::exception&) {
+      continue;  // an unreadable episode is reported by dep report, not copied
+    }
+  }
+  return best;
+}
+
+void replicateRun(const std::filesystem::path& out, const BenchRun& run, std::uint64_t from_seed) {
+  namespace fs = std::filesystem;
+  BenchRun source_run = run;
+  source_run.seed = from_seed;
+  const fs::path from = runDirectory(out, source_run);
+  const fs::path to = runDirectory(out, run);
+  fs::path partial = to;
+  partial += ".partial";
+  std::error_code ec;
+  fs::remove_all(partial, ec);
+  fs::create_directories(partial);
+  const auto parsed = [](const fs::path& p) {
+    try {
+      return Json::parse(readFile(p));
+    } catch (const nlohmann::json::exception& e) {
+      throw ConfigError(p.string(), std::string("not valid JSON: ") + e.what());
+    }
+  };
+  Json metrics = parsed(from / "metrics.json");
+  Json timing = parsed(from / "timing.json");
+  for (const auto& entry : fs::directory_iterator(from)) {
+    const std::string name = entry.path().filename().string();
+    if (name == "metrics.json" || name == "timing.json") continue;
+    fs::copy_file(entry.path(), partial / name, fs::copy_options::overwrite_existing);
+  }
+  timing["seed"] = run.seed;
+  writeFileAtomic(partial / "timing.json", timing.dump(2) + "\n");
+  // The same fields in the same order as the episode's own run would write, plus where it came
+  // from, just after the seed.
+  Json copy = Json::object();
+  for (auto it = metrics.begin(); it != metrics.end(); ++it) {
+    if (it.key() == "replicated_from_seed") continue;
+    copy[it.key()] = it.key() == "seed" ? Json(run.seed) : it.value();
+    if (it.key() == "seed") copy["replicated_from_seed"] = from_seed;
+  }
+  writeFileAtomic(partial / "metrics.json", copy.dump(2) + "\n");
+  fs::remove_all(to, ec);
+  fs::rename(partial, to);
+}
+
 MachineInfo currentMachine() {
   MachineInfo m;
   char host[256] = {};

@@ -225,6 +225,13 @@ BenchRow readBenchRow(const fs::path& run_dir, const BenchRun& run) {
   r.opt_distance_ratio = m.numberOrNull("optimization/distance_ratio");
   if (m.has("reference/t_min_s")) r.t_min_s = m.numberOrNull("reference/t_min_s");
   r.compute_mode = m.text("compute_mode");
+  if (m.has("replicated_from_seed")) {
+    const Json& from = m.at("replicated_from_seed");
+    if (!from.is_number_unsigned()) {
+      throw ConfigError(m.where("replicated_from_seed"), "expected a seed (a whole number >= 0)");
+    }
+    r.replicated_from_seed = from.get<std::uint64_t>();
+  }
   r.version = m.text("version");
   r.params_json = m.at("params").dump();
 
@@ -342,6 +349,8 @@ std::string resultsJsonl(const std::vector<BenchRow>& rows, const fs::path& rela
                            {"p95", rs ? Json(rs->p95) : Json(nullptr)}};
     j["t_min_s"] = opt(r.t_min_s);
     j["compute_mode"] = r.compute_mode;
+    j["replicated_from_seed"] =
+        r.replicated_from_seed ? Json(*r.replicated_from_seed) : Json(nullptr);
     j["version"] = r.version;
     j["machine"] = Json::parse(r.machine_json);
     j["params"] = Json::parse(r.params_json);
@@ -380,6 +389,14 @@ std::string reportMarkdown(const BenchRows& found, const std::vector<fs::path>& 
     md << ", " << found.duplicates.size() << " duplicates ignored (first folder kept)";
   }
   md << "\n- version: " << list(versions) << "; compute mode: " << list(modes) << "\n";
+  const auto copies = std::count_if(rows.begin(), rows.end(),
+                                    [](const BenchRow& r) { return r.replicated_from_seed; });
+  if (copies > 0) {
+    md << "- " << copies
+       << " episodes are copies of a seed-independent run of the same scenario and planner (a "
+          "planner that draws nothing at random, a noise-free camera, deterministic compute: "
+          "every seed gives the same run); their measured times are the source's\n";
+  }
   for (const auto& m : machines) md << "- machine: `" << m << "`\n";
   md << "\nMeans ± sample standard deviations over seeds. Times are simulated seconds; "
         "\"exploration time\" runs until the planner declared completion (the episode's length "

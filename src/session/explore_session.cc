@@ -293,7 +293,6 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
   context.esdf = &esdf;
   context.collision = &collision;
   context.obstacles = &tracker;
-  context.rng = &rng;
   context.clock = &sim.clock();
   context.log = options.log;
   context.bounds = scenario.bounds;
@@ -301,6 +300,10 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
   context.sensor = camera.params();
   CoverageTracker coverage(sim.groundTruth().observableSet(scenario.start.position_m));
   const PlannerSpecs specs = planner->specs();
+  if (specs.draws_random) context.rng = &rng;
+  // The seed reaches a run only through the planner's Rng and the camera noise.
+  ex.seed_independent =
+      deterministic && !specs.draws_random && camera.params().noise_stddev_m == 0.0;
   // Only a planner that declares it sees the truth (the Oracle, a reference bound).
   if (specs.reads_ground_truth) {
     context.truth_grid = &sim.groundTruth().grid();

@@ -93,6 +93,7 @@ Json callsJson(const std::vector<PlanCallRecord>& records) {
 void addExploreMetrics(const ExploreRecord& e, Json& j) {
   const bool hide = e.deterministic;
   j["compute_mode"] = e.deterministic ? "deterministic" : "measured";
+  j["seed_independent"] = e.seed_independent;
   j["exploration_time_s"] = optNumber(e.exploration_time_s);
   j["iterations"] = e.iterations;
   j["replans"] = e.replans;

@@ -114,6 +114,58 @@ TEST(CliBench, RunsEveryEpisodeAndWritesTheReport) {
   EXPECT_NE(other.output.find("bench.json"), std::string::npos) << other.output;
 }
 
+TEST(CliBench, SeedIndependentRunsAreRunOnceAndCopiedForTheOtherSeeds) {
+  const fs::path out = scratch("copies");
+  const Result r = run("bench --scenarios " + data("good_room.yaml") +
+                       " --planners frontier,dep --seed-list 1,2,3 --max-time 60 --deterministic "
+                       "--jobs 2 --no-report --out " +
+                       out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("2 episodes were copies"), std::string::npos) << r.output;
+  const fs::path runs = out / "runs" / "good_room";
+  // The frontier planner draws nothing at random: seeds 2 and 3 are copies of seed 1 ...
+  for (const char* seed : {"2", "3"}) {
+    const auto m = nlohmann::json::parse(dep::readFile(runs / "frontier" / seed / "metrics.json"));
+    ASSERT_TRUE(m.contains("replicated_from_seed")) << seed;
+    EXPECT_EQ(m["replicated_from_seed"], 1) << seed;
+    EXPECT_EQ(m["seed"], std::stoi(seed));
+    EXPECT_TRUE(m["seed_independent"].get<bool>());
+    for (const char* file :
+         {"timing.json", "coverage.csv", "trajectory.csv", "map.bt", "roadmap.png", "log.txt"}) {
+      EXPECT_TRUE(fs::exists(runs / "frontier" / seed / file)) << seed << " " << file;
+    }
+  }
+  // ... and each copy is what `dep explore` writes for its seed, apart from where it came from.
+  const fs::path single = scratch("copies_single");
+  ASSERT_EQ(
+      run("-q explore " + data("good_room.yaml") +
+          " --planner frontier --seed 3 --max-time 60 --deterministic --out " + single.string())
+          .exit_code,
+      0);
+  std::string copy = dep::readFile(runs / "frontier" / "3" / "metrics.json");
+  const std::string marker = "  \"replicated_from_seed\": 1,\n";
+  const auto at = copy.find(marker);
+  ASSERT_NE(at, std::string::npos) << copy.substr(0, 300);
+  copy.erase(at, marker.size());
+  EXPECT_EQ(copy, dep::readFile(single / "metrics.json"));
+  EXPECT_EQ(dep::readFile(runs / "frontier" / "3" / "trajectory.csv"),
+            dep::readFile(single / "trajectory.csv"));
+  // DEP samples at random: every seed ran.
+  for (const char* seed : {"1", "2", "3"}) {
+    const auto m = nlohmann::json::parse(dep::readFile(runs / "dep" / seed / "metrics.json"));
+    EXPECT_FALSE(m.contains("replicated_from_seed")) << seed;
+    EXPECT_FALSE(m["seed_independent"].get<bool>());
+  }
+  // The report lists the copies.
+  const Result rep = run("report " + out.string() + " --no-plots");
+  ASSERT_EQ(rep.exit_code, 0) << rep.output;
+  const auto rs = rows(out / "results.jsonl");
+  int copies = 0;
+  for (const auto& j : rs) copies += j["replicated_from_seed"].is_null() ? 0 : 1;
+  EXPECT_EQ(copies, 2);
+  EXPECT_NE(dep::readFile(out / "report.md").find("2 episodes are copies"), std::string::npos);
+}
+
 TEST(CliBench, ShardsMergeIntoOneReport) {
   const fs::path a = scratch("shard1");
   const fs::path b = scratch("shard2");

@@ -108,6 +108,32 @@ TEST_P(PlannerConformance, DeterministicAndRepeatableAfterClear) {
   }
 }
 
+TEST_P(PlannerConformance, APlannerThatDrawsNothingAtRandomPlansTheSameWithoutAnRng) {
+  // The session gives such a planner no Rng, and bench copies its runs across seeds: its plan
+  // must not need one, nor depend on the seed of one it is given.
+  if (builtins().create(GetParam(), {})->specs().draws_random) {
+    GTEST_SKIP() << GetParam() << " draws from its Rng";
+  }
+  std::vector<Pose> plans[3];
+  for (int k = 0; k < 3; ++k) {
+    Fixture f;
+    Rng other(1234);
+    f.context.rng = k == 0 ? nullptr : (k == 1 ? &f.rng : &other);
+    auto planner = builtins().create(GetParam(), {});
+    planner->setup(f.context);
+    const PlanningResult r = planner->plan(Fixture::request(), {});
+    ASSERT_EQ(r.status, PlanningStatus::kTrajectory) << r.message;
+    plans[k] = r.trajectory.waypoints;
+  }
+  for (int k = 1; k < 3; ++k) {
+    ASSERT_EQ(plans[k].size(), plans[0].size());
+    for (std::size_t i = 0; i < plans[0].size(); ++i) {
+      EXPECT_EQ(plans[k][i].position_m, plans[0][i].position_m);
+      EXPECT_EQ(plans[k][i].yaw_rad, plans[0][i].yaw_rad);
+    }
+  }
+}
+
 TEST_P(PlannerConformance, ReturnsWhenToldToStop) {
   Fixture f;
   auto planner = builtins().create(GetParam(), {});

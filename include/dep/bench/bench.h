@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -84,6 +85,22 @@ struct BenchSpec {
 
 /// True when `run_dir` holds a finished episode (its metrics.json, written last, exists).
 [[nodiscard]] bool runFinished(const std::filesystem::path& run_dir);
+
+/// The runs in the order bench starts them: the first run of each (scenario, planner) in `runs`
+/// first, then the rest, each part in its order. A seed-independent run (below) is then done
+/// before its other seeds come up.
+[[nodiscard]] std::vector<BenchRun> leadsFirst(const std::vector<BenchRun>& runs);
+/// A finished episode of `run`'s scenario and planner in `out`, at another seed, whose
+/// metrics.json says `seed_independent` (deterministic compute, a planner that draws nothing at
+/// random, a noise-free camera: docs/benchmarking.md). Its lowest seed, if there is one.
+[[nodiscard]] std::optional<std::uint64_t> seedIndependentSource(const std::filesystem::path& out,
+                                                                 const BenchRun& run);
+/// Writes the episode `run` as a copy of the seed-independent episode `from_seed` of the same
+/// scenario and planner: every file copied, "seed" set in metrics.json and timing.json, and
+/// metrics.json's "replicated_from_seed" set to `from_seed`. Through `<dir>.partial`, so an
+/// interrupted copy leaves no finished-looking folder. Throws ConfigError naming the file when the
+/// source cannot be read.
+void replicateRun(const std::filesystem::path& out, const BenchRun& run, std::uint64_t from_seed);
 
 /// The machine an episode ran on, for results.jsonl.
 struct MachineInfo {

@@ -38,6 +38,9 @@ struct BenchRow {
   std::vector<double> plan_ms;    ///< measured CPU time of every full iteration [ms]
   std::vector<double> replan_ms;  ///< ... of every replan [ms]
   std::string compute_mode;       ///< measured | deterministic
+  /// Set when bench wrote this episode as a copy of a seed-independent run at that seed (its
+  /// measured times are the source's).
+  std::optional<std::uint64_t> replicated_from_seed;
   std::string version;
   std::string params_json;   ///< metrics.json "params", compact JSON text
   std::string machine_json;  ///< the folder's bench.json machine, compact JSON ("{}" if none)

@@ -110,6 +110,10 @@ struct PlannerSpecs {
   bool handles_dynamic_obstacles = false;
   bool incremental = false;         ///< keeps and grows a structure across iterations
   bool reads_ground_truth = false;  ///< only the Oracle
+  /// Draws from the context's Rng. A planner that declares false gets no Rng (context.rng is
+  /// null), so with a noise-free camera and deterministic compute its runs do not depend on the
+  /// seed, and `dep bench` runs one seed and copies it for the others.
+  bool draws_random = true;
 };
 
 /// What a planner can show (for pictures and viewers).

@@ -73,6 +73,9 @@ struct DynamicCollisionCause {
 /// What an exploration run adds to a RunRecord (mode "explore").
 struct ExploreRecord {
   bool deterministic = false;  ///< compute mode: fixed charges, no budgets, no CPU figures
+  /// Deterministic compute, a planner that draws nothing at random and a noise-free camera: every
+  /// seed gives this run.
+  bool seed_independent = false;
   /// Simulated time at which the planner declared completion, if it did.
   std::optional<double> exploration_time_s;
   int iterations = 0;  ///< replan=false plan() calls

@@ -94,6 +94,7 @@ void FrontierPlanner::clear() {
 PlannerSpecs FrontierPlanner::specs() const {
   PlannerSpecs s;
   s.handles_dynamic_obstacles = true;
+  s.draws_random = false;
   return s;
 }
 

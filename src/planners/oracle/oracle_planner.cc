@@ -288,6 +288,7 @@ OraclePlanner::OraclePlanner(const OracleParams& params) : params_(params) {
 PlannerSpecs OraclePlanner::specs() const {
   PlannerSpecs s;
   s.reads_ground_truth = true;
+  s.draws_random = false;
   return s;
 }
 
