@@ -279,10 +279,14 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
   result.esdf = std::make_unique<Esdf>(*result.map, sp.esdf);
   OccupancyMap& map = *result.map;
   Esdf& esdf = *result.esdf;
-  const CollisionChecker collision(map, scenario.robot, sp.collision, &esdf);
+  const PlannerSpecs specs = planner->specs();
+  // Only a planner that declares it reads the ESDF; for the others it is not kept up to date
+  // (it is a fifth of the frame cost in the tunnel).
+  Esdf* const planner_esdf = specs.uses_esdf ? &esdf : nullptr;
+  const CollisionChecker collision(map, scenario.robot, sp.collision, planner_esdf);
   // The bare robot box, for re-checking the trajectory in flight (planners may pass where the
   // margin does not fit, e.g. a narrow door).
-  const CollisionChecker bare_collision(map, scenario.robot, CollisionParams{}, &esdf);
+  const CollisionChecker bare_collision(map, scenario.robot, CollisionParams{}, planner_esdf);
   DynamicObstacleTracker tracker(sp.tracker);
   Rng rng = Rng(options.seed).fork(kPlannerRngStream);
   ComputeCharger charger(sp.compute);
@@ -290,7 +294,7 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
 
   PlanningContext context;
   context.map = &map;
-  context.esdf = &esdf;
+  context.esdf = planner_esdf;
   context.collision = &collision;
   context.obstacles = &tracker;
   context.clock = &sim.clock();
@@ -299,7 +303,6 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
   context.robot = scenario.robot;
   context.sensor = camera.params();
   CoverageTracker coverage(sim.groundTruth().observableSet(scenario.start.position_m));
-  const PlannerSpecs specs = planner->specs();
   if (specs.draws_random) context.rng = &rng;
   // The seed reaches a run only through the planner's Rng and the camera noise.
   ex.seed_independent =
@@ -361,9 +364,11 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
     map.integrate(frame, camera, update);
     ex.integrate_cpu_s += sw.elapsed_s();
     planner->mapUpdated(update);
-    sw.restart();
-    esdf.update(map, update);
-    ex.esdf_cpu_s += sw.elapsed_s();
+    if (planner_esdf != nullptr) {
+      sw.restart();
+      esdf.update(map, update);
+      ex.esdf_cpu_s += sw.elapsed_s();
+    }
     coverage.update(map, update);
     rec.coverage.push_back({sim.now_s(), coverage.coverage(), map.knownVolume_m3()});
     ++rec.frames;

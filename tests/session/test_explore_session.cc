@@ -361,6 +361,65 @@ TEST(ExploreSession, DeterministicRunsGiveIdenticalMetrics) {
   EXPECT_TRUE(j["replan_latency_s"]["max"].is_null());
 }
 
+// Records what the session gave it, then reports completion.
+class ProbePlanner final : public ExplorationPlanner {
+ public:
+  struct Seen {
+    bool esdf = false;
+    bool rng = false;
+    double pillar_distance_m = -1.0;  // the ESDF's distance 0.5 m from the pillar, at plan time
+  };
+  ProbePlanner(PlannerSpecs specs, std::shared_ptr<Seen> seen)
+      : specs_(specs), seen_(std::move(seen)) {}
+  [[nodiscard]] std::string name() const override { return "probe"; }
+  void setup(const PlanningContext& context) override {
+    context_ = context;
+    seen_->esdf = context.esdf != nullptr;
+    seen_->rng = context.rng != nullptr;
+  }
+  PlanningResult plan(const PlanningRequest&, const TerminationCondition&) override {
+    if (context_.esdf != nullptr)
+      seen_->pillar_distance_m = context_.esdf->distance(Vec3(-1, -0.3, 1));
+    PlanningResult r;
+    r.status = PlanningStatus::kComplete;
+    return r;
+  }
+  void clear() override {}
+  void plannerData(PlannerData& data) const override { data = {}; }
+  [[nodiscard]] PlannerSpecs specs() const override { return specs_; }
+
+ private:
+  PlannerSpecs specs_;
+  std::shared_ptr<Seen> seen_;
+  PlanningContext context_;
+};
+
+TEST(ExploreSession, APlannerGetsTheEsdfAndTheRngOnlyIfItDeclaresThem) {
+  for (const bool uses : {false, true}) {
+    auto seen = std::make_shared<ProbePlanner::Seen>();
+    PlannerRegistry registry;
+    registry.add("probe", "records its context", [&](const ParamSet&) {
+      PlannerSpecs specs;
+      specs.uses_esdf = uses;
+      specs.draws_random = uses;
+      return std::make_unique<ProbePlanner>(specs, seen);
+    });
+    // A pillar 1.4 m from the start, which the start scan sees (the room's walls lie outside its
+    // bounds, so the ESDF sees no wall).
+    const ExploreResult r =
+        runExploration(room("  - box: {size: [0.4, 0.4, 2.6], pose: {position: [-1, -1, 1.3]}}\n"),
+                       registry, options("probe"));
+    EXPECT_EQ(seen->esdf, uses);
+    EXPECT_EQ(seen->rng, uses);
+    if (uses) {
+      EXPECT_NEAR(seen->pillar_distance_m, 0.5, 0.25);
+    }
+    // Deterministic, nothing random, a noise-free camera: no seed can change the run.
+    const auto j = nlohmann::json::parse(metricsJson(r.record, "{}"));
+    EXPECT_EQ(j["seed_independent"].get<bool>(), !uses);
+  }
+}
+
 TEST(ExploreSession, AWalkerCrossingThePathTriggersReplans) {
   Fixture f;
   f.goals = {{2, 0, 1}, {-2, 0, 1}, {2, 0, 1}, {-2, 0, 1}};

@@ -106,6 +106,8 @@ struct PlanningResult {
 
 /// Capabilities, for reports and for the session to decide what to compute.
 struct PlannerSpecs {
+  /// Reads the ESDF. The session keeps it up to date, and gives it (context.esdf and the
+  /// checkers' clearances), only to a planner that declares this.
   bool uses_esdf = false;
   bool handles_dynamic_obstacles = false;
   bool incremental = false;         ///< keeps and grows a structure across iterations
