@@ -1,9 +1,10 @@
 #include "dep/planning/free_space_search.h"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
-#include <queue>
 
 #include "dep/geometry/dda.h"
 #include "dep/map/occupancy_map.h"
@@ -14,11 +15,51 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-// 8 bytes: the heap's sifting dominates the search, and the map holds under 2^31 voxels.
 struct Entry {
   float dist;
   std::int32_t k;
-  bool operator>(const Entry& o) const { return dist != o.dist ? dist > o.dist : k > o.k; }
+};
+
+// Dijkstra's open set as a radix heap: its keys (distance, then linear index) never fall below the
+// last one taken, because every step is longer than zero, so each entry moves down the 65 buckets
+// (by the highest bit in which it differs from the last key) a few times at most, instead of being
+// sifted through a binary heap. The keys are unique and taken smallest first, as a heap ordered by
+// (distance, index) would: the searches settle the same voxels in the same order.
+class RadixQueue {
+ public:
+  [[nodiscard]] bool empty() const { return size_ == 0; }
+  void push(const Entry& e) {
+    const std::uint64_t key = keyOf(e);
+    buckets_[bucketOf(key)].push_back(key);
+    ++size_;
+  }
+  Entry pop() {
+    if (buckets_[0].empty()) {
+      std::size_t i = 1;
+      while (buckets_[i].empty()) ++i;
+      last_ = *std::min_element(buckets_[i].begin(), buckets_[i].end());
+      for (const std::uint64_t key : buckets_[i]) buckets_[bucketOf(key)].push_back(key);
+      buckets_[i].clear();
+    }
+    const std::uint64_t key = buckets_[0].back();
+    buckets_[0].pop_back();
+    --size_;
+    return {std::bit_cast<float>(static_cast<std::uint32_t>(key >> 32)),
+            static_cast<std::int32_t>(key & 0xffffffffu)};
+  }
+
+ private:
+  // Non-negative floats order as their bit patterns do.
+  static std::uint64_t keyOf(const Entry& e) {
+    return (static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(e.dist)) << 32) |
+           static_cast<std::uint32_t>(e.k);
+  }
+  [[nodiscard]] std::size_t bucketOf(std::uint64_t key) const {
+    return key == last_ ? 0 : static_cast<std::size_t>(64 - std::countl_zero(key ^ last_));
+  }
+  std::array<std::vector<std::uint64_t>, 65> buckets_;
+  std::uint64_t last_ = 0;
+  std::size_t size_ = 0;
 };
 
 // Per-voxel flags of one search.
@@ -45,7 +86,7 @@ FreeSpaceSearch::FreeSpaceSearch(const CollisionChecker& checker, const Vec3& st
     return (f & kFits) != 0;
   };
 
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  RadixQueue open;
   const VoxelIndex s = lattice.indexOf(start);
   if (range_.contains(s) && fitsAt(range_.linear(s))) {
     const auto k = static_cast<std::int32_t>(range_.linear(s));
@@ -88,9 +129,45 @@ FreeSpaceSearch::FreeSpaceSearch(const CollisionChecker& checker, const Vec3& st
 
   const double res = lattice.resolution();
   const bool cube_rule = (2.0 * checker.halfExtent_m().array() >= res).all();
+  // The 26 steps in the order the search tries them, with their lengths and, for a diagonal
+  // step, the other voxels of the cube it spans, as linear offsets for voxels off the grid's faces.
+  struct Step {
+    VoxelIndex d;
+    int axes;
+    std::int64_t offset;
+    int cube_count;
+    std::array<std::int64_t, 8> cube;
+  };
+  const std::int64_t sy = range_.dims.x();
+  const std::int64_t sz = sy * range_.dims.y();
+  std::array<float, 4> length{};
+  for (int a = 1; a <= 3; ++a)
+    length[a] = static_cast<float>(res * std::sqrt(static_cast<double>(a)));
+  std::vector<Step> steps;
+  for (int dz = -1; dz <= 1; ++dz) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        Step st{VoxelIndex(dx, dy, dz),
+                std::abs(dx) + std::abs(dy) + std::abs(dz),
+                dx + dy * sy + dz * sz,
+                0,
+                {}};
+        if (st.axes == 0) continue;
+        for (int cz = 0; cz <= std::abs(dz); ++cz) {
+          for (int cy = 0; cy <= std::abs(dy); ++cy) {
+            for (int cx = 0; cx <= std::abs(dx); ++cx) {
+              st.cube[static_cast<std::size_t>(st.cube_count++)] =
+                  cx * dx + cy * dy * sy + cz * dz * sz;
+            }
+          }
+        }
+        steps.push_back(st);
+      }
+    }
+  }
+  const VoxelIndex inner_hi = range_.dims - VoxelIndex::Constant(2);
   while (!open.empty()) {
-    const Entry e = open.top();
-    open.pop();
+    const Entry e = open.pop();
     std::uint8_t& flags = flags_[static_cast<std::size_t>(e.k)];
     if ((flags & kDone) != 0 || e.dist > dist_[static_cast<std::size_t>(e.k)]) continue;
     flags = static_cast<std::uint8_t>(flags | kDone);
@@ -102,40 +179,49 @@ FreeSpaceSearch::FreeSpaceSearch(const CollisionChecker& checker, const Vec3& st
     }
     if (e.dist > max_distance_m) continue;
     const Vec3 c = lattice.center(v);
-    for (int dz = -1; dz <= 1; ++dz) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int axes = std::abs(dx) + std::abs(dy) + std::abs(dz);
-          if (axes == 0) continue;
-          const VoxelIndex w = v + VoxelIndex(dx, dy, dz);
-          if (!range_.contains(w)) continue;
-          const auto k = static_cast<std::int32_t>(range_.linear(w));
-          if ((flags_[static_cast<std::size_t>(k)] & kDone) != 0) continue;
-          const float nd = e.dist + static_cast<float>(res * std::sqrt(static_cast<double>(axes)));
-          if (nd >= dist_[static_cast<std::size_t>(k)]) continue;
-          if (!fitsAt(k)) continue;
-          // A face step sweeps exactly the union of the two boxes (the step is shorter than the
-          // box); a diagonal one also sweeps corners outside both. Those lie inside the boxes at
-          // the other centres of the cube the step spans (together they fill the sweep's bounding
-          // box when the box is at least a voxel wide), so when all of those fit the step is
-          // free; otherwise the sweep is checked exactly.
-          if (axes > 1) {
-            bool cube_fits = cube_rule;
-            for (int cz = 0; cz <= std::abs(dz) && cube_fits; ++cz) {
-              for (int cy = 0; cy <= std::abs(dy) && cube_fits; ++cy) {
-                for (int cx = 0; cx <= std::abs(dx) && cube_fits; ++cx) {
-                  const VoxelIndex u = v + VoxelIndex(cx * dx, cy * dy, cz * dz);
-                  cube_fits = range_.contains(u) && fitsAt(range_.linear(u));
-                }
+    const VoxelIndex l = v - range_.min;
+    // Off the grid's faces every neighbour and cube voxel is on the grid.
+    const bool inner = (l.array() >= 1).all() && (l.array() <= inner_hi.array()).all();
+    for (const Step& st : steps) {
+      std::int64_t kw = 0;
+      if (inner) {
+        kw = e.k + st.offset;
+      } else {
+        const VoxelIndex w = v + st.d;
+        if (!range_.contains(w)) continue;
+        kw = range_.linear(w);
+      }
+      const auto k = static_cast<std::int32_t>(kw);
+      if ((flags_[static_cast<std::size_t>(k)] & kDone) != 0) continue;
+      const float nd = e.dist + length[static_cast<std::size_t>(st.axes)];
+      if (nd >= dist_[static_cast<std::size_t>(k)]) continue;
+      if (!fitsAt(k)) continue;
+      // A face step sweeps exactly the union of the two boxes (the step is shorter than the
+      // box); a diagonal one also sweeps corners outside both. Those lie inside the boxes at
+      // the other centres of the cube the step spans (together they fill the sweep's bounding
+      // box when the box is at least a voxel wide), so when all of those fit the step is
+      // free; otherwise the sweep is checked exactly.
+      if (st.axes > 1) {
+        bool cube_fits = cube_rule;
+        if (inner) {
+          for (int i = 0; i < st.cube_count && cube_fits; ++i) {
+            cube_fits = fitsAt(e.k + st.cube[static_cast<std::size_t>(i)]);
+          }
+        } else {
+          for (int cz = 0; cz <= std::abs(st.d.z()) && cube_fits; ++cz) {
+            for (int cy = 0; cy <= std::abs(st.d.y()) && cube_fits; ++cy) {
+              for (int cx = 0; cx <= std::abs(st.d.x()) && cube_fits; ++cx) {
+                const VoxelIndex u = v + VoxelIndex(cx * st.d.x(), cy * st.d.y(), cz * st.d.z());
+                cube_fits = range_.contains(u) && fitsAt(range_.linear(u));
               }
             }
-            if (!cube_fits && !checker.segmentFree(c, lattice.center(w))) continue;
           }
-          dist_[static_cast<std::size_t>(k)] = nd;
-          parent_[static_cast<std::size_t>(k)] = e.k;
-          open.push({nd, k});
         }
+        if (!cube_fits && !checker.segmentFree(c, lattice.center(range_.fromLinear(kw)))) continue;
       }
+      dist_[static_cast<std::size_t>(k)] = nd;
+      parent_[static_cast<std::size_t>(k)] = e.k;
+      open.push({nd, k});
     }
   }
 }

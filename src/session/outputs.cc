@@ -113,7 +113,12 @@ void addExploreMetrics(const ExploreRecord& e, Json& j) {
                        {"length_ratio", optNumber(e.statMean("opt_length_ratio"))},
                        {"distance_ratio", optNumber(e.statMean("opt_distance_ratio"))}};
   Json stats = Json::object();
-  for (const auto& [name, values] : e.planner_stats) stats[name] = optNumber(e.statMean(name));
+  // A statistic named *_cpu_s is a measured time (the Oracle's precompute_cpu_s): null in
+  // deterministic mode, like every measured figure, so reruns stay byte-identical.
+  for (const auto& [name, values] : e.planner_stats) {
+    const bool measured = name.size() >= 6 && name.ends_with("_cpu_s");
+    stats[name] = measured && hide ? Json(nullptr) : optNumber(e.statMean(name));
+  }
   j["planner_stats"] = stats;
   Json causes = Json::array();
   for (const DynamicCollisionCause& c : e.dynamic_collision_causes) {

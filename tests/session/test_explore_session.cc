@@ -382,6 +382,7 @@ class ProbePlanner final : public ExplorationPlanner {
       seen_->pillar_distance_m = context_.esdf->distance(Vec3(-1, -0.3, 1));
     PlanningResult r;
     r.status = PlanningStatus::kComplete;
+    r.stats = {{"setup_cpu_s", 1.5}, {"nodes", 3.0}};
     return r;
   }
   void clear() override {}
@@ -417,6 +418,23 @@ TEST(ExploreSession, APlannerGetsTheEsdfAndTheRngOnlyIfItDeclaresThem) {
     // Deterministic, nothing random, a noise-free camera: no seed can change the run.
     const auto j = nlohmann::json::parse(metricsJson(r.record, "{}"));
     EXPECT_EQ(j["seed_independent"].get<bool>(), !uses);
+  }
+}
+
+TEST(ExploreSession, MeasuredPlannerStatisticsAreLeftOutInDeterministicMode) {
+  for (const bool deterministic : {true, false}) {
+    auto seen = std::make_shared<ProbePlanner::Seen>();
+    PlannerRegistry registry;
+    registry.add("probe", "records its context", [&](const ParamSet&) {
+      return std::make_unique<ProbePlanner>(PlannerSpecs{}, seen);
+    });
+    ExploreOptions o = options("probe");
+    o.deterministic = deterministic;
+    const ExploreResult r = runExploration(room(), registry, o);
+    const auto j = nlohmann::json::parse(metricsJson(r.record, "{}"));
+    // A *_cpu_s statistic is a measured time; other statistics are kept.
+    EXPECT_EQ(j["planner_stats"]["setup_cpu_s"].is_null(), deterministic);
+    EXPECT_DOUBLE_EQ(j["planner_stats"]["nodes"].get<double>(), 3.0);
   }
 }
 

@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 #include <set>
+#include <unordered_set>
 
 #include "../param_fields.h"
 #include "../receding_horizon.h"
@@ -367,8 +368,27 @@ PlanningResult AepPlanner::frontierStage(const PlanningRequest& request,
   const CollisionChecker& checker = *context_.collision;
   const VoxelLattice& lattice = context_.map->lattice();
   // One search over the free space; a frontier's path length is that of its own voxel (or the
-  // best neighbour of it) plus the last step onto the node.
-  const FreeSpaceSearch search(checker, here);
+  // best neighbour of it) plus the last step onto the node. The search stops once it has settled
+  // every such voxel where the box fits (the others it never settles): Dijkstra's distances and
+  // paths to settled voxels are final, so the rest of the free space changes nothing.
+  std::unordered_set<std::int64_t> wanted;
+  const VoxelBlockRange& range = context_.map->range();
+  for (const int i : frontiers) {
+    const VoxelIndex fv = lattice.indexOf(cache_[static_cast<std::size_t>(i)].position_m);
+    for (int dz = -1; dz <= 1; ++dz) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const VoxelIndex v = fv + VoxelIndex(dx, dy, dz);
+          if (range.contains(v) && checker.isFree(lattice.center(v)))
+            wanted.insert(range.linear(v));
+        }
+      }
+    }
+  }
+  std::size_t left = wanted.size();
+  const FreeSpaceSearch search(checker, here, [&](const VoxelIndex& v, double) {
+    return left == 0 || (wanted.count(range.linear(v)) != 0 && --left == 0);
+  });
   struct Option {
     double score;
     int node;
