@@ -328,14 +328,22 @@ int runBenchCommand(const ChildGlobals& g, const BenchArgs& a) {
       if (!pick) break;
       const dep::BenchRun run = pending[*pick];
       pending.erase(pending.begin() + static_cast<std::ptrdiff_t>(*pick));
-      // Every seed gives a seed-independent run: copy the one already done.
+      // Every seed gives a seed-independent run: copy the one already done (or, if that copy
+      // fails, run the episode after all).
       if (const auto from = dep::seedIndependentSource(out, run)) {
-        dep::replicateRun(out, run, *from);
-        ++done;
-        ++copied;
-        progress(fs::relative(dep::runDirectory(out, run), out / "runs").generic_string(), 0.0,
-                 "copied from seed " + std::to_string(*from) + " (seed-independent)");
-        continue;
+        const std::string name =
+            fs::relative(dep::runDirectory(out, run), out / "runs").generic_string();
+        try {
+          dep::replicateRun(out, run, *from);
+          ++done;
+          ++copied;
+          progress(name, 0.0, "copied from seed " + std::to_string(*from) + " (seed-independent)");
+          continue;
+        } catch (const std::exception& e) {
+          std::fprintf(stderr,
+                       "dep bench: warning: could not copy %s from seed %llu (%s); running it\n",
+                       name.c_str(), static_cast<unsigned long long>(*from), e.what());
+        }
       }
       Child c{run, {}, dep::runDirectory(out, run), Clock::now()};
       c.partial = c.final_dir;

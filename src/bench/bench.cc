@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -181,8 +182,9 @@ std::optional<std::uint64_t> seedIndependentSource(const std::filesystem::path& 
   std::optional<std::uint64_t> best;
   for (const auto& entry : fs::directory_iterator(planner_dir, ec)) {
     const std::string name = entry.path().filename().string();
-    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
-    const std::uint64_t seed = std::stoull(name);
+    std::uint64_t seed = 0;
+    const auto [end, err] = std::from_chars(name.data(), name.data() + name.size(), seed);
+    if (err != std::errc() || end != name.data() + name.size()) continue;  // not a seed folder
     if (seed == run.seed || (best && *best < seed) || !runFinished(entry.path())) continue;
     try {
       const Json m = Json::parse(readFile(entry.path() / "metrics.json"));

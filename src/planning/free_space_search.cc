@@ -130,12 +130,14 @@ FreeSpaceSearch::FreeSpaceSearch(const CollisionChecker& checker, const Vec3& st
   const double res = lattice.resolution();
   const bool cube_rule = (2.0 * checker.halfExtent_m().array() >= res).all();
   // The 26 steps in the order the search tries them, with their lengths and, for a diagonal
-  // step, the other voxels of the cube it spans, as linear offsets for voxels off the grid's faces.
+  // step, the voxels of the cube it spans, as index steps and (for voxels off the grid's faces,
+  // whose cube is on the grid) as linear offsets.
   struct Step {
     VoxelIndex d;
     int axes;
     std::int64_t offset;
     int cube_count;
+    std::array<VoxelIndex, 8> cube_d;
     std::array<std::int64_t, 8> cube;
   };
   const std::int64_t sy = range_.dims.x();
@@ -151,13 +153,15 @@ FreeSpaceSearch::FreeSpaceSearch(const CollisionChecker& checker, const Vec3& st
                 std::abs(dx) + std::abs(dy) + std::abs(dz),
                 dx + dy * sy + dz * sz,
                 0,
+                {},
                 {}};
         if (st.axes == 0) continue;
         for (int cz = 0; cz <= std::abs(dz); ++cz) {
           for (int cy = 0; cy <= std::abs(dy); ++cy) {
             for (int cx = 0; cx <= std::abs(dx); ++cx) {
-              st.cube[static_cast<std::size_t>(st.cube_count++)] =
-                  cx * dx + cy * dy * sy + cz * dz * sz;
+              const auto i = static_cast<std::size_t>(st.cube_count++);
+              st.cube_d[i] = VoxelIndex(cx * dx, cy * dy, cz * dz);
+              st.cube[i] = cx * dx + cy * dy * sy + cz * dz * sz;
             }
           }
         }
@@ -203,21 +207,15 @@ FreeSpaceSearch::FreeSpaceSearch(const CollisionChecker& checker, const Vec3& st
       // free; otherwise the sweep is checked exactly.
       if (st.axes > 1) {
         bool cube_fits = cube_rule;
-        if (inner) {
-          for (int i = 0; i < st.cube_count && cube_fits; ++i) {
-            cube_fits = fitsAt(e.k + st.cube[static_cast<std::size_t>(i)]);
-          }
-        } else {
-          for (int cz = 0; cz <= std::abs(st.d.z()) && cube_fits; ++cz) {
-            for (int cy = 0; cy <= std::abs(st.d.y()) && cube_fits; ++cy) {
-              for (int cx = 0; cx <= std::abs(st.d.x()) && cube_fits; ++cx) {
-                const VoxelIndex u = v + VoxelIndex(cx * st.d.x(), cy * st.d.y(), cz * st.d.z());
-                cube_fits = range_.contains(u) && fitsAt(range_.linear(u));
-              }
-            }
+        for (std::size_t i = 0; i < static_cast<std::size_t>(st.cube_count) && cube_fits; ++i) {
+          if (inner) {
+            cube_fits = fitsAt(e.k + st.cube[i]);
+          } else {
+            const VoxelIndex u = v + st.cube_d[i];
+            cube_fits = range_.contains(u) && fitsAt(range_.linear(u));
           }
         }
-        if (!cube_fits && !checker.segmentFree(c, lattice.center(range_.fromLinear(kw)))) continue;
+        if (!cube_fits && !checker.segmentFree(c, lattice.center(v + st.d))) continue;
       }
       dist_[static_cast<std::size_t>(k)] = nd;
       parent_[static_cast<std::size_t>(k)] = e.k;

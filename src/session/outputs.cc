@@ -116,7 +116,7 @@ void addExploreMetrics(const ExploreRecord& e, Json& j) {
   // A statistic named *_cpu_s is a measured time (the Oracle's precompute_cpu_s): null in
   // deterministic mode, like every measured figure, so reruns stay byte-identical.
   for (const auto& [name, values] : e.planner_stats) {
-    const bool measured = name.size() >= 6 && name.ends_with("_cpu_s");
+    const bool measured = name.ends_with("_cpu_s");
     stats[name] = measured && hide ? Json(nullptr) : optNumber(e.statMean(name));
   }
   j["planner_stats"] = stats;

@@ -55,67 +55,6 @@ OracleParams OracleParams::fromParams(const ParamSet& params) {
 
 ParamSet OracleParams::toParams() const { return detail::writeParams(*this, visit); }
 
-std::vector<std::size_t> greedySetCover(const std::vector<std::vector<std::uint32_t>>& sets,
-                                        std::size_t universe, std::int64_t target,
-                                        std::int64_t min_gain,
-                                        const std::vector<std::uint8_t>& covered_in) {
-  // Element states: 0 uncovered, 1 covered.
-  std::vector<std::uint8_t> state(universe, 0);
-  std::int64_t count = 0;
-  if (covered_in.size() == universe) {
-    for (std::size_t e = 0; e < universe; ++e) {
-      if (covered_in[e] != 0) {
-        state[e] = 1;
-        ++count;
-      }
-    }
-  }
-  // A set's gain now. Duplicates count once.
-  std::vector<std::uint8_t> mark(universe, 0);
-  auto gainOf = [&](std::size_t i) {
-    std::int64_t g = 0;
-    for (const std::uint32_t e : sets[i]) {
-      if (e >= universe || mark[e] != 0) continue;
-      mark[e] = 1;
-      g += state[e] == 0 ? 1 : 0;
-    }
-    for (const std::uint32_t e : sets[i]) {
-      if (e < universe) mark[e] = 0;
-    }
-    return g;
-  };
-  // Max-heap on (gain bound, -index): a set's gain only shrinks as others are chosen, so a popped
-  // set whose recomputed gain still tops the heap is the true maximum (lazy greedy).
-  using Item = std::pair<std::int64_t, std::int64_t>;
-  std::vector<Item> items;
-  for (std::size_t i = 0; i < sets.size(); ++i) {
-    const std::int64_t g = gainOf(i);
-    if (g > 0) items.push_back({g, -static_cast<std::int64_t>(i)});
-  }
-  std::priority_queue<Item> heap(std::less<Item>(), std::move(items));
-  std::vector<std::size_t> chosen;
-  while (count < target && !heap.empty()) {
-    const auto [bound, neg] = heap.top();
-    heap.pop();
-    const auto i = static_cast<std::size_t>(-neg);
-    const std::int64_t g = gainOf(i);
-    if (g <= 0) continue;
-    if (!heap.empty() && Item{g, neg} < heap.top()) {
-      heap.push({g, neg});
-      continue;
-    }
-    if (g < min_gain) break;
-    chosen.push_back(i);
-    for (const std::uint32_t e : sets[i]) {
-      if (e < universe && state[e] == 0) {
-        state[e] = 1;
-        ++count;
-      }
-    }
-  }
-  return chosen;
-}
-
 SetCoverIndex::SetCoverIndex(std::vector<std::vector<std::uint32_t>> sets, std::size_t universe)
     : universe_(universe), covered_(universe, 0), removed_(sets.size(), 0) {
   if (sets.size() > std::numeric_limits<std::uint32_t>::max()) {
@@ -171,7 +110,7 @@ void SetCoverIndex::cover(const std::vector<std::uint8_t>& covered) {
 
 std::vector<std::size_t> SetCoverIndex::greedy(std::int64_t target, std::int64_t min_gain) const {
   // Gains only fall during a cover, so the heap holds upper bounds; a popped set whose bound is
-  // its gain is the maximum (ties to the lower index, as in greedySetCover).
+  // its gain is the maximum (ties to the lower index: the heap orders by -index).
   std::vector<std::int32_t> gain = gain_;
   std::vector<std::uint8_t> taken(universe_, 0);
   using Item = std::pair<std::int64_t, std::int64_t>;
@@ -204,6 +143,15 @@ std::vector<std::size_t> SetCoverIndex::greedy(std::int64_t target, std::int64_t
     }
   }
   return chosen;
+}
+
+std::vector<std::size_t> greedySetCover(const std::vector<std::vector<std::uint32_t>>& sets,
+                                        std::size_t universe, std::int64_t target,
+                                        std::int64_t min_gain,
+                                        const std::vector<std::uint8_t>& covered) {
+  SetCoverIndex index(sets, universe);
+  if (covered.size() == universe) index.cover(covered);
+  return index.greedy(target, min_gain);
 }
 
 double openTourCost(const std::vector<double>& cost, std::size_t n,

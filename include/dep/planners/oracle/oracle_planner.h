@@ -58,23 +58,14 @@ struct OracleParams {
   [[nodiscard]] ParamSet toParams() const;
 };
 
-/// Greedy set cover (the classic ln n approximation): repeatedly takes the set that covers the
-/// most still-uncovered elements, until `target` elements are covered or no set adds at least
-/// `min_gain`. Elements are 0..universe-1; `sets[i]` lists set i's elements (duplicates ignored);
-/// `covered` (size universe, or empty for none) marks elements already covered and is not
-/// changed. Ties go to the lower set index. Returns the chosen sets in the order chosen. Lazy
-/// evaluation: O(total set size * log sets) in practice.
-///
-[[nodiscard]] std::vector<std::size_t> greedySetCover(
-    const std::vector<std::vector<std::uint32_t>>& sets, std::size_t universe, std::int64_t target,
-    std::int64_t min_gain, const std::vector<std::uint8_t>& covered = {});
-
-/// The same greedy cover, asked again and again of fixed sets while the covered elements only
-/// grow (the Oracle's map only learns). It keeps the sets in one array, the sets of each element,
-/// and each set's gain against the elements covered so far. Covering an element lowers the gains
-/// of its sets once, so a cover starts from exact gains instead of re-evaluating stale bounds, and
-/// each set it picks lowers the gains of the sets sharing its elements. greedy() equals
-/// greedySetCover() over the same sets (removed ones empty) with the elements covered so far.
+/// Greedy set cover (the classic ln n approximation), asked again and again of fixed sets while
+/// the covered elements only grow (the Oracle's map only learns). greedy() repeatedly takes the
+/// set that covers the most still-uncovered elements, until `target` elements are covered or no
+/// set adds at least `min_gain`; ties go to the lower set index. The index keeps the sets in one
+/// array, the sets of each element, and each set's gain against the elements covered so far.
+/// Covering an element lowers the gains of its sets once, so a cover starts from exact gains, and
+/// each set it picks lowers the gains of the sets sharing its elements (lazy evaluation on a heap
+/// of upper bounds).
 class SetCoverIndex {
  public:
   /// Takes the sets (elements 0..universe-1; duplicates and larger values are dropped).
@@ -83,12 +74,12 @@ class SetCoverIndex {
   [[nodiscard]] std::size_t setCount() const { return removed_.size(); }
   /// Set i's elements, sorted; empty once removed.
   [[nodiscard]] std::span<const std::uint32_t> set(std::size_t i) const;
-  /// Marks every element with covered[e] != 0 as covered (size universe). Covered elements stay
-  /// covered: a 0 for one already covered is ignored.
+  /// Marks every element with covered[e] != 0 as covered (size universe, else
+  /// std::invalid_argument). Covered elements stay covered: a 0 for one already covered is ignored.
   void cover(const std::vector<std::uint8_t>& covered);
   /// Set i is never chosen again and reads back empty.
   void remove(std::size_t i) { removed_[i] = 1; }
-  /// Greedy picks, as greedySetCover(sets, universe, target, min_gain, covered so far).
+  /// The greedy picks over the elements covered so far, in the order chosen; changes nothing.
   [[nodiscard]] std::vector<std::size_t> greedy(std::int64_t target, std::int64_t min_gain) const;
   [[nodiscard]] std::int64_t coveredCount() const { return covered_count_; }
 
@@ -103,6 +94,13 @@ class SetCoverIndex {
   std::vector<std::uint8_t> removed_;
   std::int64_t covered_count_ = 0;
 };
+
+/// One greedy cover (SetCoverIndex::greedy on a fresh index): `sets[i]` lists set i's elements
+/// (duplicates ignored); `covered` (size universe, or empty for none) marks elements already
+/// covered.
+[[nodiscard]] std::vector<std::size_t> greedySetCover(
+    const std::vector<std::vector<std::uint32_t>>& sets, std::size_t universe, std::int64_t target,
+    std::int64_t min_gain, const std::vector<std::uint8_t>& covered = {});
 
 /// An open tour through nodes 0..n-1 that starts at node 0 (the robot) and visits every node once,
 /// on the symmetric cost matrix `cost` (n x n, row-major): nearest neighbour from node 0, then
