@@ -75,6 +75,9 @@ void visitSessionParams(P& p, F&& f) {
   f("session.max_failed_plans", p.session.max_failed_plans);
   f("session.min_growth_voxels", p.session.min_growth_voxels);
   f("session.complete_check_period_s", p.session.complete_check_period_s);
+  f("session.stall_time_s", p.session.stall_time_s);
+  f("session.stall_radius_m", p.session.stall_radius_m);
+  f("session.stall_growth", p.session.stall_growth);
   f("compute.mode", p.compute.mode);
   f("compute.scale", p.compute.scale);
   f("compute.fixed_s", p.compute.fixed_s);
@@ -179,6 +182,9 @@ void SessionParams::validate(const std::string& prefix) const {
                       "expected an integer >= 0, got " + std::to_string(min_growth_voxels));
   }
   requireNonNegative(complete_check_period_s, prefix + ".complete_check_period_s");
+  requireNonNegative(stall_time_s, prefix + ".stall_time_s");
+  requirePositive(stall_radius_m, prefix + ".stall_radius_m");
+  requireNonNegative(stall_growth, prefix + ".stall_growth");
 }
 
 void ExploreSessionParams::validate() const {
@@ -627,6 +633,33 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
   if (sp.session.start_scan) vehicle.commandYawScan(2.0 * std::numbers::pi);
 
   rec.status = "time_limit";
+  // The stall watch: where and when the vehicle last moved off or the map last grew.
+  Vec3 stall_anchor_m = vehicle.pose().position_m;
+  double stall_anchor_s = sim.now_s();
+  std::int64_t stall_anchor_known = map.knownCount();
+  auto stalled = [&]() {
+    if (sp.session.stall_time_s <= 0.0) return false;
+    const double t = sim.now_s();
+    const Vec3 p = vehicle.pose().position_m;
+    const auto growth = static_cast<double>(map.knownCount() - stall_anchor_known);
+    if ((p - stall_anchor_m).norm() > sp.session.stall_radius_m ||
+        growth >= sp.session.stall_growth * static_cast<double>(stall_anchor_known)) {
+      stall_anchor_m = p;
+      stall_anchor_s = t;
+      stall_anchor_known = map.knownCount();
+      return false;
+    }
+    if (t - stall_anchor_s + kTimeEps < sp.session.stall_time_s) return false;
+    char buf[160];
+    std::snprintf(
+        buf, sizeof(buf),
+        "t %.2f s: stalled: within %.2f m of (%.2f, %.2f, %.2f) since %.2f s with the map "
+        "grown by %.0f voxels",
+        t, sp.session.stall_radius_m, stall_anchor_m.x(), stall_anchor_m.y(), stall_anchor_m.z(),
+        stall_anchor_s, growth);
+    options.log.info(buf);
+    return true;
+  };
   std::size_t events_seen = 0;
   double next_sample_s = 0.0;
   double next_progress_s = 0.0;
@@ -662,6 +695,10 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
     if (new_frame) {
       checkComplete();
       if (applyIfDue()) break;
+      if (stalled()) {
+        rec.status = "stuck";
+        break;
+      }
     }
     new_frame = false;
     if (!pending && vehicle.idle() && t + kTimeEps >= next_plan_s) {

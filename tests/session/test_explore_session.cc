@@ -149,6 +149,30 @@ class NoProgressPlanner final : public ExplorationPlanner {
   std::shared_ptr<CallLog> log_;
 };
 
+// Flies 0.3 m to and fro along x forever: always a plan, never anything new to see.
+class DitherPlanner final : public ExplorationPlanner {
+ public:
+  explicit DitherPlanner(std::shared_ptr<CallLog> log) : log_(std::move(log)) {}
+  [[nodiscard]] std::string name() const override { return "dither"; }
+  void setup(const PlanningContext&) override {}
+  PlanningResult plan(const PlanningRequest& request, const TerminationCondition&) override {
+    log_->calls.push_back({request.time_s, request.replan, false, request.current.position_m});
+    PlanningResult r;
+    r.status = PlanningStatus::kTrajectory;
+    const double step = (log_->calls.size() % 2 == 1) ? 0.3 : -0.3;
+    Pose goal = request.current;
+    goal.position_m.x() += step;
+    r.trajectory.waypoints = {request.current, goal};
+    return r;
+  }
+  void clear() override {}
+  void plannerData(PlannerData& data) const override { data = {}; }
+  [[nodiscard]] PlannerSpecs specs() const override { return {}; }
+
+ private:
+  std::shared_ptr<CallLog> log_;
+};
+
 struct Fixture {
   std::vector<Vec3> goals{{2, 0, 1}, {2, 1.2, 1}, {-2, 1.2, 1}};
   bool dynamic = true;
@@ -169,6 +193,10 @@ struct Fixture {
     registry.add("no_progress", "never progresses", [this](const ParamSet& params) {
       params.requireAllUsed("no_progress");
       return std::make_unique<NoProgressPlanner>(log);
+    });
+    registry.add("dither", "flies to and fro in place", [this](const ParamSet& params) {
+      params.requireAllUsed("dither");
+      return std::make_unique<DitherPlanner>(log);
     });
   }
 };
@@ -302,6 +330,34 @@ TEST(ExploreSession, IsStuckAfterRepeatedFailuresWithoutMapGrowth) {
     EXPECT_GT(f.log->calls[i].time_s - f.log->calls[i - 1].time_s, 7.8);
   }
   EXPECT_EQ(r.record.explore->plan_calls.back().status, "no_progress");
+}
+
+TEST(ExploreSession, IsStuckWhenTheVehicleStaysInPlaceWithoutMapGrowth) {
+  // Every plan succeeds, but the vehicle never leaves a 0.3 m stretch and, after its start scan,
+  // sees nothing new: the stall watch ends the run stall_time_s after the map last grew.
+  Fixture f;
+  ExploreOptions o = options("dither", 200.0);
+  o.params.set("session.stall_time_s", "30");
+  const ExploreResult r = runExploration(room(), f.registry, o);
+  EXPECT_EQ(r.record.status, "stuck");
+  EXPECT_FALSE(r.record.explore->exploration_time_s.has_value());
+  EXPECT_GT(r.record.duration_s, 30.0);
+  EXPECT_LT(r.record.duration_s, 30.0 + 12.0);  // the start scan takes about 8 s
+  EXPECT_GT(f.log->calls.size(), 10u);          // it kept planning until then
+
+  // A wider radius than the dither still counts as in place; a narrower one does not.
+  Fixture narrow;
+  o.params.set("session.stall_radius_m", "0.1");
+  const ExploreResult n = runExploration(room(), narrow.registry, o);
+  EXPECT_EQ(n.record.status, "time_limit");
+
+  // Off: the run goes on to the time limit.
+  Fixture off;
+  o = options("dither", 100.0);
+  o.params.set("session.stall_time_s", "0");
+  const ExploreResult t = runExploration(room(), off.registry, o);
+  EXPECT_EQ(t.record.status, "time_limit");
+  EXPECT_NEAR(t.record.duration_s, 100.0, 0.021);
 }
 
 // The first motion of the vehicle after the first plan at t = 0 (no start scan).
@@ -584,6 +640,15 @@ TEST(ExploreSession, BadParametersNameTheKeyAndSource) {
     e = errorOf(sc, f.registry, o);
     EXPECT_NE(e.find("session.complete_check_period_s"), std::string::npos) << e;
     EXPECT_NE(e.find("p.yaml:8"), std::string::npos) << e;
+  }
+
+  for (const char* key :
+       {"session.stall_time_s", "session.stall_radius_m", "session.stall_growth"}) {
+    o = options("goals");
+    o.params.set(key, key == std::string("session.stall_radius_m") ? "0" : "-1", "p.yaml:9");
+    e = errorOf(sc, f.registry, o);
+    EXPECT_NE(e.find(key), std::string::npos) << e;
+    EXPECT_NE(e.find("p.yaml:9"), std::string::npos) << e;
   }
 
   o = options("goals");
