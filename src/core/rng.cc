@@ -12,8 +12,6 @@ std::uint64_t splitmix64(std::uint64_t& x) {
   return z ^ (z >> 31);
 }
 
-std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-
 }  // namespace
 
 Rng::Rng(std::uint64_t seed) : seed_(seed) {
@@ -25,22 +23,6 @@ Rng Rng::fork(std::uint64_t stream) const {
   std::uint64_t x = seed_ ^ (0xD1B54A32D192ED03ULL * (stream + 1));
   return Rng(splitmix64(x));
 }
-
-std::uint64_t Rng::nextU64() {
-  const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
-  const std::uint64_t t = s_[1] << 17;
-  s_[2] ^= s_[0];
-  s_[3] ^= s_[1];
-  s_[1] ^= s_[2];
-  s_[0] ^= s_[3];
-  s_[2] ^= t;
-  s_[3] = rotl(s_[3], 45);
-  return result;
-}
-
-double Rng::uniform() { return static_cast<double>(nextU64() >> 11) * 0x1.0p-53; }
-
-double Rng::uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
 
 std::uint64_t Rng::uniformIndex(std::uint64_t n) {
   // Rejection sampling removes the modulo bias.

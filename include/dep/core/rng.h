@@ -20,18 +20,30 @@ class Rng {
   /// The seed this generator was created with.
   [[nodiscard]] std::uint64_t seed() const { return seed_; }
 
-  /// Next raw 64-bit value.
-  std::uint64_t nextU64();
+  /// Next raw 64-bit value. Inline, as the draws below: samplers call them in tight loops.
+  std::uint64_t nextU64() {
+    const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
+    const std::uint64_t t = s_[1] << 17;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = rotl(s_[3], 45);
+    return result;
+  }
   /// Uniform in [0, 1).
-  double uniform();
+  double uniform() { return static_cast<double>(nextU64() >> 11) * 0x1.0p-53; }
   /// Uniform in [lo, hi).
-  double uniform(double lo, double hi);
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
   /// Uniform integer in [0, n); n must be > 0.
   std::uint64_t uniformIndex(std::uint64_t n);
   /// Standard normal draw scaled: mean + stddev * N(0,1) (Marsaglia polar method).
   double normal(double mean, double stddev);
 
  private:
+  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+
   std::uint64_t seed_;
   std::uint64_t s_[4];
   bool has_spare_ = false;
