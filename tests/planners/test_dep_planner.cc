@@ -326,60 +326,80 @@ TEST(DepPlanner, TheSlowGrowthStopWaitsForAWindowWithoutGrowth) {
             PlanningStatus::kComplete);
 }
 
-TEST(DepPlanner, ARoomNoEdgeReachesIsJoinedThroughItsDoor) {
-  // Two rooms split by a wall (x 5.8-6.2) with a 0.6 m door (y 2.8-3.4, z 0.4-2.0). The far room is
-  // known up to x 9 and unknown beyond, its nodes would see a lot. The first plan is made while
-  // the door is still unknown: both rooms get nodes, and no edge crosses the wall. Then the door
-  // is seen free. New nodes join the roadmap, old ones are not joined again, and a straight edge
-  // through the door needs both ends within 0.1 m of its axis: the far room's nodes stay an
-  // island, as the rooms office seed 10 never entered.
-  const auto plan = [](bool link) {
-    const Aabb bounds{Vec3(0, 0, 0), Vec3(12, 6, 3)};
-    OccupancyMap map{OccupancyMapParams{}, bounds};
-    const VoxelBlockRange& range = map.range();
-    const auto inDoor = [](const Vec3& c) {
-      return c.y() > 2.8 && c.y() < 3.4 && c.z() > 0.4 && c.z() < 2.0;
-    };
-    const auto setAll = [&](bool door_seen) {
-      for (std::int64_t k = 0; k < range.count(); ++k) {
-        const VoxelIndex i = range.fromLinear(k);
-        const VoxelIndex l = i - range.min;
-        const Vec3 c = map.lattice().center(i);
-        const bool shell = l.x() == 0 || l.y() == 0 || l.z() == 0 || l.x() == range.dims.x() - 1 ||
-                           l.y() == range.dims.y() - 1 || l.z() == range.dims.z() - 1;
-        const bool wall = c.x() > 5.8 && c.x() < 6.2;
-        VoxelState state = c.x() > 9.0 ? VoxelState::kUnknown : VoxelState::kFree;
-        if (shell || (wall && !inDoor(c))) state = VoxelState::kOccupied;
-        if (wall && inDoor(c) && !door_seen) state = VoxelState::kUnknown;
-        map.setState(i, state);
-      }
-    };
-    setAll(false);
-    Esdf esdf(map);
-    esdf.recompute(map);
-    const CollisionChecker collision(map, RobotParams{}, CollisionParams{}, &esdf);
-    Rng rng(11);
-    ScriptedObstacles obstacles;
-    PlanningContext context;
+// Two rooms split by a wall (x 5.8-6.2) with a 0.6 m door (y 2.8-3.4, z 0.4-2.0): the bare robot
+// box passes it, the box with the safety margin does not. The far room is known up to x 9 and
+// unknown beyond, so its nodes would see a lot.
+struct TwoRooms {
+  Aabb bounds{Vec3(0, 0, 0), Vec3(12, 6, 3)};
+  OccupancyMap map{OccupancyMapParams{}, bounds};
+  std::unique_ptr<Esdf> esdf;
+  std::unique_ptr<CollisionChecker> collision;
+  Rng rng{11};
+  ScriptedObstacles obstacles;
+  PlanningContext context;
+
+  static bool inDoor(const Vec3& c) {
+    return c.y() > 2.8 && c.y() < 3.4 && c.z() > 0.4 && c.z() < 2.0;
+  }
+  // `margin_m`: the planner's safety margin; the 0.4 m robot box with 0.1 m fills the door.
+  explicit TwoRooms(bool door_seen, double margin_m = 0.0) {
+    setAll(door_seen);
+    esdf = std::make_unique<Esdf>(map);
+    esdf->recompute(map);
+    CollisionParams cp;
+    cp.safety_margin_m = margin_m;
+    collision = std::make_unique<CollisionChecker>(map, RobotParams{}, cp, esdf.get());
     context.map = &map;
-    context.esdf = &esdf;
-    context.collision = &collision;
+    context.esdf = esdf.get();
+    context.collision = collision.get();
     context.obstacles = &obstacles;
     context.rng = &rng;
     context.bounds = bounds;
+  }
+  void setAll(bool door_seen) {
+    const VoxelBlockRange& range = map.range();
+    for (std::int64_t k = 0; k < range.count(); ++k) {
+      const VoxelIndex i = range.fromLinear(k);
+      const VoxelIndex l = i - range.min;
+      const Vec3 c = map.lattice().center(i);
+      const bool shell = l.x() == 0 || l.y() == 0 || l.z() == 0 || l.x() == range.dims.x() - 1 ||
+                         l.y() == range.dims.y() - 1 || l.z() == range.dims.z() - 1;
+      const bool wall = c.x() > 5.8 && c.x() < 6.2;
+      VoxelState state = c.x() > 9.0 ? VoxelState::kUnknown : VoxelState::kFree;
+      if (shell || (wall && !inDoor(c))) state = VoxelState::kOccupied;
+      if (wall && inDoor(c) && !door_seen) state = VoxelState::kUnknown;
+      map.setState(i, state);
+    }
+    if (esdf) esdf->recompute(map);
+  }
+};
+
+// Nodes of `planner`'s roadmap beyond the wall.
+std::size_t farNodes(const DepPlanner& planner) {
+  PlannerData data;
+  planner.plannerData(data);
+  std::size_t far = 0;
+  for (const PlannerData::Node& n : data.nodes) far += n.position_m.x() > 6.2 ? 1 : 0;
+  return far;
+}
+
+TEST(DepPlanner, ARoomNoEdgeReachesIsJoinedThroughItsDoor) {
+  // The first plan is made while the door is still unknown: both rooms get nodes, and no edge
+  // crosses the wall. Then the door is seen free. New nodes join the roadmap, old ones are not
+  // joined again, and a straight edge through the door needs both ends within 0.1 m of its axis:
+  // the far room's nodes stay an island, as the rooms office seed 10 never entered.
+  const auto plan = [](bool link) {
+    TwoRooms w(false);
     DepParams p = noRefine();
     p.link_islands = link;
     DepPlanner planner(p);
-    planner.setup(context);
+    planner.setup(w.context);
     (void)planner.plan(requestAt(Vec3(2.5, 3, 1.2)), {});
-    setAll(true);
-    esdf.recompute(map);
+    w.setAll(true);
     PlanningResult r = planner.plan(requestAt(Vec3(2.5, 3, 1.2), 0.0, 1.0), {});
     PlannerData data;
     planner.plannerData(data);
-    std::size_t far = 0;
-    for (const PlannerData::Node& n : data.nodes) far += n.position_m.x() > 6.2 ? 1 : 0;
-    EXPECT_GT(far, 5u) << "the far room has roadmap nodes";
+    EXPECT_GT(farNodes(planner), 5u) << "the far room has roadmap nodes";
     r.stats.emplace_back("test_nodes", static_cast<double>(data.nodes.size()));
     return r;
   };
@@ -408,6 +428,38 @@ TEST(DepPlanner, ARoomNoEdgeReachesIsJoinedThroughItsDoor) {
   // A few chains of a few nodes each (the nearest targets; chains share nodes), not one per
   // far node.
   EXPECT_LT(nodes(joined) - nodes(alone), 30.0);
+}
+
+TEST(DepPlanner, ABigGainBehindANarrowDoorBeatsASmallOneWithTheMargin) {
+  // The door gets its chain of nodes as above (the near room has nothing left to see). Then a
+  // pocket of the near room turns unknown: a goal the margin search reaches. Its gain is far below
+  // what the far room's nodes see; with tight_gain_factor the planner takes the door for them,
+  // with 0 it takes the pocket first, as it did before.
+  const auto goalX = [](double factor) {
+    TwoRooms w(false, 0.1);
+    DepParams p = noRefine();
+    p.tight_gain_factor = factor;
+    DepPlanner planner(p);
+    planner.setup(w.context);
+    (void)planner.plan(requestAt(Vec3(2.5, 3, 1.2)), {});
+    w.setAll(true);
+    const PlanningResult joined = planner.plan(requestAt(Vec3(2.5, 3, 1.2), 0.0, 1.0), {});
+    EXPECT_EQ(joined.status, PlanningStatus::kTrajectory) << joined.message;
+    EXPECT_GT(farNodes(planner), 5u);
+    const VoxelIndex lo = w.map.lattice().indexOf(Vec3(3.1, 0.9, 0.7));
+    MapUpdate update;
+    for (int x = 0; x < 8; ++x)
+      for (int y = 0; y < 6; ++y)
+        for (int z = 0; z < 5; ++z)
+          w.map.setState(lo + VoxelIndex(x, y, z), VoxelState::kUnknown, update);
+    w.esdf->recompute(w.map);
+    planner.mapUpdated(update);
+    const PlanningResult r = planner.plan(requestAt(Vec3(2.5, 3, 1.2), 0.0, 2.0), {});
+    EXPECT_EQ(r.status, PlanningStatus::kTrajectory) << r.message;
+    return r.trajectory.empty() ? -1.0 : r.trajectory.waypoints.back().position_m.x();
+  };
+  EXPECT_LT(goalX(0.0), 5.8);  // the pocket
+  EXPECT_GT(goalX(2.0), 6.2);  // the far room
 }
 
 TEST(DepPlanner, TheClosedCensusEndsARunOnlyWhereWhatItSealedOffIsDark) {
@@ -1105,6 +1157,10 @@ TEST(DepPlanner, ParamsRoundTripAndErrorsNameTheField) {
   // It divides the vertical zone: must be positive.
   expectRejected("evade.vertical_gap_m", "0", "dep.evade.vertical_gap_m");
   expectRejected("explore_every_s", "-1", "dep.explore_every_s");
+  p.tight_gain_factor = 3.0;
+  EXPECT_DOUBLE_EQ(DepParams::fromParams(p.toParams()).tight_gain_factor, 3.0);
+  for (const char* value : {"0.5", "-1", "nan"})
+    expectRejected("tight_gain_factor", value, "tight_gain_factor");
   p.complete_known_fraction = 0.97;
   EXPECT_DOUBLE_EQ(DepParams::fromParams(p.toParams()).complete_known_fraction, 0.97);
   for (const char* value : {"-0.01", "1.5", "nan"})

@@ -42,6 +42,7 @@ void visit(DepParams& p, const FieldVisitor& v) {
   v.real("lambda0", p.lambda0);
   v.real("lambda_replan", p.lambda_replan);
   v.real("min_goal_gain", p.min_goal_gain);
+  v.real("tight_gain_factor", p.tight_gain_factor);
   v.integer("rescore_top", p.rescore_top);
   v.real("start_radius_m", p.start_radius_m);
   v.real("motion.corner_tolerance_m", p.motion.corner_tolerance_m);
@@ -148,6 +149,10 @@ void DepParams::validate(const std::string& prefix) const {
   }
   requireFinite(min_goal_gain, f + "min_goal_gain");
   if (min_goal_gain <= 0.0) throw ConfigError(f + "min_goal_gain", "must be > 0");
+  requireFinite(tight_gain_factor, f + "tight_gain_factor");
+  if (tight_gain_factor != 0.0 && tight_gain_factor < 1.0)
+    throw ConfigError(f + "tight_gain_factor",
+                      "must be 0 (off) or >= 1, got " + text(tight_gain_factor));
   if (rescore_top < 0) throw ConfigError(f + "rescore_top", "must be >= 0");
   requirePositive(start_radius_m, f + "start_radius_m");
   motion.validate(f + "motion");

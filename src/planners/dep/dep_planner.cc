@@ -1270,6 +1270,18 @@ PlanningResult DepPlanner::explore(const PlanningRequest& request,
         stats_.tight = true;
       }
     }
+  } else if (params_.tight_gain_factor > 0.0) {
+    // A margin goal is at hand; a much bigger one may lie behind a door only the bare box passes.
+    ShortestPathTree tight = search(request, true);
+    if (tight.size() != 0) {
+      updateGains(tight, request.time_s, stop);
+      const double tight_gain = reachableMaxGain(tight);
+      if (tight_gain > params_.tight_gain_factor * max_gain) {
+        tree = std::move(tight);
+        max_gain = tight_gain;
+        stats_.tight = true;
+      }
+    }
   }
   const bool moving = context_.obstacles != nullptr && !context_.obstacles->obstacles().empty();
   if (max_gain < params_.min_goal_gain && moving) {

@@ -104,6 +104,12 @@ struct DepParams {
   /// surface-unknown voxels): in the cafe, 60 left runs chasing unobservable pockets for 130-460
   /// s after coverage stopped growing; 400 ends them within 30 s at 98.9-99.2% coverage.
   double min_goal_gain = 400.0;
+  /// The search with the bare robot box (no safety margin: a narrow door) runs when nothing worth
+  /// a trip is reachable with the margin, and also, with this factor > 0, whenever the margin
+  /// search's best gain is reachable: its tree is taken if it reaches a node with more than this
+  /// many times that gain. Default 2 (docs/dep-planner.md: office seed 1 left a room behind a
+  /// narrow door, gain 5,590, for 900 s while it picked pockets of 500-1,300); 0 = fallback only.
+  double tight_gain_factor = 2.0;
   /// Candidate paths whose intermediate nodes have stale gains are re-scored after refreshing
   /// them; this many of the best-scoring paths are refreshed, default 3.
   int rescore_top = 3;
