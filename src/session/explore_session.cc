@@ -643,7 +643,7 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
     const Vec3 p = vehicle.pose().position_m;
     const auto growth = static_cast<double>(map.knownCount() - stall_anchor_known);
     if ((p - stall_anchor_m).norm() > sp.session.stall_radius_m ||
-        growth >= sp.session.stall_growth * static_cast<double>(stall_anchor_known)) {
+        growth > sp.session.stall_growth * static_cast<double>(stall_anchor_known)) {
       stall_anchor_m = p;
       stall_anchor_s = t;
       stall_anchor_known = map.knownCount();

@@ -345,6 +345,12 @@ TEST(ExploreSession, IsStuckWhenTheVehicleStaysInPlaceWithoutMapGrowth) {
   EXPECT_LT(r.record.duration_s, 30.0 + 12.0);  // the start scan takes about 8 s
   EXPECT_GT(f.log->calls.size(), 10u);          // it kept planning until then
 
+  // With no growth allowed at all the dither, which sees nothing new, still stalls.
+  Fixture none;
+  ExploreOptions z = o;
+  z.params.set("session.stall_growth", "0");
+  EXPECT_EQ(runExploration(room(), none.registry, z).record.status, "stuck");
+
   // A wider radius than the dither still counts as in place; a narrower one does not.
   Fixture narrow;
   o.params.set("session.stall_radius_m", "0.1");

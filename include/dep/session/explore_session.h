@@ -76,9 +76,10 @@ struct SessionParams {
   /// 0.4 points of coverage, and more runs ended late (docs/dep-planner.md).
   double complete_check_period_s = 0.0;
   /// The run also ends as "stuck" when the vehicle has stayed within `stall_radius_m` of one spot
-  /// for this many simulated seconds while the map grew by less than `stall_growth` of what it
-  /// knew: a planner hovering among people or before a plan it cannot fly, for the rest of the
-  /// time cap, adds nothing but run time. 0 = never, default 300 (docs/explore.md).
+  /// for this many simulated seconds while the map grew by no more than `stall_growth` of what it
+  /// knew (0: by no voxel at all): a planner hovering among people or before a plan it cannot fly,
+  /// for the rest of the time cap, adds nothing but run time. 0 = never, default 300
+  /// (docs/explore.md).
   double stall_time_s = 300.0;
   double stall_radius_m = 1.0;  ///< see stall_time_s [m], default 1
   double stall_growth = 0.001;  ///< see stall_time_s: a fraction of the known voxels, default 0.001
