@@ -66,16 +66,41 @@ class RadixQueue {
 constexpr std::uint8_t kDone = 1;       // settled
 constexpr std::uint8_t kFitsKnown = 2;  // the box fit at the centre has been checked
 constexpr std::uint8_t kFits = 4;       // ... and it fits
+constexpr std::uint8_t kTarget = 8;     // one of the targets the search stops after
 
 }  // namespace
 
 FreeSpaceSearch::FreeSpaceSearch(const CollisionChecker& checker, const Vec3& start,
                                  const StopAt& stop_at, double max_distance_m)
     : map_(checker.map()), start_(start), range_(checker.map().range()) {
-  const std::int64_t n = range_.count();
-  dist_.assign(static_cast<std::size_t>(n), kInf);
-  parent_.assign(static_cast<std::size_t>(n), -1);
-  flags_.assign(static_cast<std::size_t>(n), 0);
+  const auto n = static_cast<std::size_t>(range_.count());
+  dist_.assign(n, kInf);
+  parent_.assign(n, -1);
+  flags_.assign(n, 0);
+  run(checker, stop_at, max_distance_m, -1);
+}
+
+FreeSpaceSearch::FreeSpaceSearch(const CollisionChecker& checker, const Vec3& start,
+                                 const std::vector<VoxelIndex>& targets, double max_distance_m)
+    : map_(checker.map()), start_(start), range_(checker.map().range()) {
+  const auto n = static_cast<std::size_t>(range_.count());
+  dist_.assign(n, kInf);
+  parent_.assign(n, -1);
+  flags_.assign(n, 0);
+  std::int64_t left = 0;
+  for (const VoxelIndex& t : targets) {
+    if (!range_.contains(t)) continue;
+    std::uint8_t& f = flags_[static_cast<std::size_t>(range_.linear(t))];
+    if ((f & kTarget) != 0) continue;
+    f = static_cast<std::uint8_t>(f | kTarget);
+    ++left;
+  }
+  run(checker, {}, max_distance_m, left);
+}
+
+void FreeSpaceSearch::run(const CollisionChecker& checker, const StopAt& stop_at,
+                          double max_distance_m, std::int64_t targets_left) {
+  const Vec3& start = start_;
   const VoxelLattice& lattice = map_.lattice();
   auto fitsAt = [&](std::int64_t k) {
     std::uint8_t& f = flags_[static_cast<std::size_t>(k)];
@@ -177,6 +202,11 @@ FreeSpaceSearch::FreeSpaceSearch(const CollisionChecker& checker, const Vec3& st
     flags = static_cast<std::uint8_t>(flags | kDone);
     ++settled_;
     const VoxelIndex v = range_.fromLinear(e.k);
+    if (targets_left >= 0 &&
+        (targets_left == 0 || ((flags & kTarget) != 0 && --targets_left == 0))) {
+      stopped_ = v;
+      return;
+    }
     if (stop_at && stop_at(v, e.dist)) {
       stopped_ = v;
       return;

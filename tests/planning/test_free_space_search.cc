@@ -147,6 +147,52 @@ TEST(FreeSpaceSearch, StopsAtTheFirstVoxelTheRuleAccepts) {
   EXPECT_FALSE(all.stoppedAt().has_value());
 }
 
+TEST(FreeSpaceSearch, ATargetListStopsWhereACountingRuleStops) {
+  Box b;
+  // A wall at x = 2 m with a gap: the far side is reached round it.
+  const VoxelBlockRange& r = b.map.range();
+  for (std::int64_t i = 0; i < r.count(); ++i) {
+    const Vec3 c = b.map.lattice().center(r.fromLinear(i));
+    if (std::abs(c.x() - 2.1) < 0.1 && c.y() < 2.0) {
+      (void)b.map.setState(r.fromLinear(i), VoxelState::kOccupied);
+    }
+  }
+  const Vec3 start(0.5, 0.5, 1.1);
+  const VoxelLattice& lat = b.map.lattice();
+  const VoxelIndex near = lat.indexOf(Vec3(1.1, 0.5, 1.1));
+  const VoxelIndex far = lat.indexOf(Vec3(3.3, 0.5, 1.1));
+  const VoxelIndex off_grid(-5, 0, 0);
+  struct Case {
+    std::vector<VoxelIndex> targets;
+    std::size_t distinct;  // on the grid
+  };
+  const std::vector<Case> cases = {
+      {{near, far}, 2}, {{far, near, far}, 2}, {{near, off_grid}, 1}, {{}, 0}};
+  for (const Case& c : cases) {
+    std::size_t left = c.distinct;
+    const FreeSpaceSearch counted(b.checker, start, [&](const VoxelIndex& v, double) {
+      return left == 0 ||
+             (std::find(c.targets.begin(), c.targets.end(), v) != c.targets.end() && --left == 0);
+    });
+    const FreeSpaceSearch listed(b.checker, start, c.targets);
+    ASSERT_TRUE(listed.stoppedAt().has_value());
+    EXPECT_EQ(*listed.stoppedAt(), *counted.stoppedAt());
+    EXPECT_EQ(listed.settledCount(), counted.settledCount());
+    for (const VoxelIndex& t : c.targets) {
+      EXPECT_EQ(listed.reached(t), counted.reached(t));
+      EXPECT_EQ(listed.distance_m(t), counted.distance_m(t));
+    }
+  }
+  // The far target is settled last, after the near one; with none the search stops at once.
+  EXPECT_EQ(*FreeSpaceSearch(b.checker, start, {near, far}).stoppedAt(), far);
+  EXPECT_EQ(FreeSpaceSearch(b.checker, start, std::vector<VoxelIndex>{}).settledCount(), 1u);
+  // A target the box cannot reach (inside the wall) leaves the whole free space to settle.
+  const VoxelIndex walled = lat.indexOf(Vec3(2.1, 0.5, 1.1));
+  const FreeSpaceSearch blocked(b.checker, start, {near, walled});
+  EXPECT_FALSE(blocked.stoppedAt().has_value());
+  EXPECT_EQ(blocked.settledCount(), FreeSpaceSearch(b.checker, start).settledCount());
+}
+
 TEST(FreeSpaceSearch, AStartTooCloseToASurfaceBeginsAtTheFreeVoxelsNextToIt) {
   Box b;
   // An occupied slab at x 0.8-1.0: a start at x = 0.6 has the box (0.2 half) touching it.

@@ -37,6 +37,13 @@ class FreeSpaceSearch {
   FreeSpaceSearch(const CollisionChecker& checker, const Vec3& start, const StopAt& stop_at = {},
                   double max_distance_m = 1e9);
 
+  /// The same search, stopping once every voxel of `targets` (on the grid; repeats count once)
+  /// has been settled, at the first voxel settled if there are none. stoppedAt() is then the
+  /// last target settled. Settles exactly what the constructor above does with a stop rule that
+  /// counts the targets, without a call per settled voxel.
+  FreeSpaceSearch(const CollisionChecker& checker, const Vec3& start,
+                  const std::vector<VoxelIndex>& targets, double max_distance_m = 1e9);
+
   /// The voxel the search stopped at (where stop_at returned true), if any.
   [[nodiscard]] const std::optional<VoxelIndex>& stoppedAt() const { return stopped_; }
   /// True if `voxel` was settled (reached, distance final).
@@ -56,6 +63,9 @@ class FreeSpaceSearch {
   std::vector<float> dist_;           // per linear index; +inf if not reached
   std::vector<std::int32_t> parent_;  // per linear index; -1 for sources / unreached
   std::vector<std::uint8_t> flags_;   // per linear index: settled, box fit checked, box fits
+  void run(const CollisionChecker& checker, const StopAt& stop_at, double max_distance_m,
+           std::int64_t targets_left);
+
   std::optional<VoxelIndex> stopped_;
   std::size_t settled_ = 0;
 };

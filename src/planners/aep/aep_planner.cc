@@ -6,7 +6,6 @@
 #include <limits>
 #include <numbers>
 #include <set>
-#include <unordered_set>
 
 #include "../param_fields.h"
 #include "../receding_horizon.h"
@@ -371,7 +370,7 @@ PlanningResult AepPlanner::frontierStage(const PlanningRequest& request,
   // best neighbour of it) plus the last step onto the node. The search stops once it has settled
   // every such voxel where the box fits (the others it never settles): Dijkstra's distances and
   // paths to settled voxels are final, so the rest of the free space changes nothing.
-  std::unordered_set<std::int64_t> wanted;
+  std::vector<VoxelIndex> wanted;
   const VoxelBlockRange& range = context_.map->range();
   for (const int i : frontiers) {
     const VoxelIndex fv = lattice.indexOf(cache_[static_cast<std::size_t>(i)].position_m);
@@ -379,16 +378,12 @@ PlanningResult AepPlanner::frontierStage(const PlanningRequest& request,
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
           const VoxelIndex v = fv + VoxelIndex(dx, dy, dz);
-          if (range.contains(v) && checker.isFree(lattice.center(v)))
-            wanted.insert(range.linear(v));
+          if (range.contains(v) && checker.isFree(lattice.center(v))) wanted.push_back(v);
         }
       }
     }
   }
-  std::size_t left = wanted.size();
-  const FreeSpaceSearch search(checker, here, [&](const VoxelIndex& v, double) {
-    return left == 0 || (wanted.count(range.linear(v)) != 0 && --left == 0);
-  });
+  const FreeSpaceSearch search(checker, here, wanted);
   struct Option {
     double score;
     int node;
