@@ -70,23 +70,23 @@ constexpr std::uint8_t kTarget = 8;     // one of the targets the search stops a
 
 }  // namespace
 
+FreeSpaceSearch::FreeSpaceSearch(Buffers, const CollisionChecker& checker, const Vec3& start)
+    : map_(checker.map()),
+      start_(start),
+      range_(checker.map().range()),
+      dist_(static_cast<std::size_t>(range_.count()), kInf),
+      parent_(dist_.size(), -1),
+      flags_(dist_.size(), 0) {}
+
 FreeSpaceSearch::FreeSpaceSearch(const CollisionChecker& checker, const Vec3& start,
                                  const StopAt& stop_at, double max_distance_m)
-    : map_(checker.map()), start_(start), range_(checker.map().range()) {
-  const auto n = static_cast<std::size_t>(range_.count());
-  dist_.assign(n, kInf);
-  parent_.assign(n, -1);
-  flags_.assign(n, 0);
+    : FreeSpaceSearch(Buffers{}, checker, start) {
   run(checker, stop_at, max_distance_m, -1);
 }
 
 FreeSpaceSearch::FreeSpaceSearch(const CollisionChecker& checker, const Vec3& start,
                                  const std::vector<VoxelIndex>& targets, double max_distance_m)
-    : map_(checker.map()), start_(start), range_(checker.map().range()) {
-  const auto n = static_cast<std::size_t>(range_.count());
-  dist_.assign(n, kInf);
-  parent_.assign(n, -1);
-  flags_.assign(n, 0);
+    : FreeSpaceSearch(Buffers{}, checker, start) {
   std::int64_t left = 0;
   for (const VoxelIndex& t : targets) {
     if (!range_.contains(t)) continue;

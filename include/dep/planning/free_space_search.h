@@ -57,15 +57,18 @@ class FreeSpaceSearch {
   [[nodiscard]] std::size_t settledCount() const { return settled_; }
 
  private:
+  // Sets up the per-voxel buffers; the public constructors then mark targets and run().
+  struct Buffers {};
+  FreeSpaceSearch(Buffers, const CollisionChecker& checker, const Vec3& start);
+  void run(const CollisionChecker& checker, const StopAt& stop_at, double max_distance_m,
+           std::int64_t targets_left);
+
   const OccupancyMap& map_;
   Vec3 start_;
   VoxelBlockRange range_;
   std::vector<float> dist_;           // per linear index; +inf if not reached
   std::vector<std::int32_t> parent_;  // per linear index; -1 for sources / unreached
-  std::vector<std::uint8_t> flags_;   // per linear index: settled, box fit checked, box fits
-  void run(const CollisionChecker& checker, const StopAt& stop_at, double max_distance_m,
-           std::int64_t targets_left);
-
+  std::vector<std::uint8_t> flags_;  // per linear index: settled, box fit checked, box fits, target
   std::optional<VoxelIndex> stopped_;
   std::size_t settled_ = 0;
 };
