@@ -1,5 +1,5 @@
 include(GoogleTest)
-foreach(component core geometry map planning planners sim io session bench apps install)
+foreach(component core geometry map planning planners sim io session bench apps install tools)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()
