@@ -955,6 +955,42 @@ TEST(DepPlanner, ReplansLongAfterTheLastIterationGrowTheRoadmap) {
   }
 }
 
+TEST(DepPlanner, AGoalCutShortAgainAndAgainIsPutOnHold) {
+  // Every replan from the start cuts the trajectory in flight short. After hold_cuts (3) cuts of
+  // trajectories to one goal within hold_window_s, goals within hold_radius_m of it are left out
+  // for hold_s (30 s), and then come back; with hold_cuts 0 the replans keep to that goal.
+  const auto goals = [](int cuts) {
+    World w({Vec3(3, 4, 1.2), Vec3(8, 4, 1.2)});
+    DepParams p = noRefine();
+    p.hold_cuts = cuts;
+    p.explore_every_s = 0.0;  // replans only, so the gains stay as they are
+    DepPlanner planner(p);
+    planner.setup(w.context);
+    const PlanningResult first = planner.plan(requestAt(Vec3(3, 4, 1.2)), {});
+    EXPECT_EQ(first.status, PlanningStatus::kTrajectory) << first.message;
+    std::vector<Vec3> out;  // the replans' goals
+    for (const double t : {1.0, 2.0, 3.0, 4.0, 5.0, 70.0}) {
+      PlanningRequest q = requestAt(Vec3(3, 4, 1.2), 0.0, t);
+      q.replan = true;
+      const PlanningResult r = planner.plan(q, {});
+      EXPECT_EQ(r.status, PlanningStatus::kTrajectory) << r.message;
+      out.push_back(r.trajectory.empty() ? Vec3::Zero() : r.trajectory.waypoints.back().position_m);
+    }
+    return out;
+  };
+  const std::vector<Vec3> off = goals(0);
+  for (const Vec3& g : off) EXPECT_LT((g - off[0]).norm(), 1e-9) << "the same goal throughout";
+  // The first replan cuts the explore iteration's trajectory (to another goal); the next three
+  // cut trajectories to the replans' goal g.
+  const std::vector<Vec3> on = goals(3);
+  const Vec3 g = on[0];
+  EXPECT_LT((on[1] - g).norm(), 1e-9);  // g cut once
+  EXPECT_LT((on[2] - g).norm(), 1e-9);  // twice
+  EXPECT_GT((on[3] - g).norm(), 1.0);   // the third cut puts it on hold
+  EXPECT_GT((on[4] - g).norm(), 1.0);
+  EXPECT_LT((on[5] - g).norm(), 1e-9);  // the hold is over at 34 s
+}
+
 TEST(DepPlanner, EvadeStepsOutOfAFastWalkersLane) {
   // A person walking at 0.9 m/s (three times the drone's top speed) straight at a hovering
   // robot, 2.5 m away, with predicted boxes that grow like the tracker's: every roadmap path is
@@ -1157,6 +1193,9 @@ TEST(DepPlanner, ParamsRoundTripAndErrorsNameTheField) {
   // It divides the vertical zone: must be positive.
   expectRejected("evade.vertical_gap_m", "0", "dep.evade.vertical_gap_m");
   expectRejected("explore_every_s", "-1", "dep.explore_every_s");
+  expectRejected("hold_cuts", "-1", "dep.hold_cuts");
+  for (const char* key : {"hold_window_s", "hold_s", "hold_radius_m"})
+    for (const char* value : {"0", "-1", "nan"}) expectRejected(key, value, key);
   p.tight_gain_factor = 3.0;
   EXPECT_DOUBLE_EQ(DepParams::fromParams(p.toParams()).tight_gain_factor, 3.0);
   for (const char* value : {"0.5", "-1", "nan"})

@@ -80,6 +80,10 @@ void visit(DepParams& p, const FieldVisitor& v) {
   v.real("threat.vertical_margin_m", p.threat.vertical_margin_m);
   v.real("evade_radius_m", p.evade_radius_m);
   v.real("explore_every_s", p.explore_every_s);
+  v.integer("hold_cuts", p.hold_cuts);
+  v.real("hold_window_s", p.hold_window_s);
+  v.real("hold_s", p.hold_s);
+  v.real("hold_radius_m", p.hold_radius_m);
   v.real("evade.safe_gap_m", p.evade.safe_gap_m);
   v.real("evade.vertical_gap_m", p.evade.vertical_gap_m);
   v.real("evade.speed_spread", p.evade.speed_spread);
@@ -154,6 +158,10 @@ void DepParams::validate(const std::string& prefix) const {
     throw ConfigError(f + "tight_gain_factor",
                       "must be 0 (off) or >= 1, got " + text(tight_gain_factor));
   if (rescore_top < 0) throw ConfigError(f + "rescore_top", "must be >= 0");
+  if (hold_cuts < 0) throw ConfigError(f + "hold_cuts", "must be >= 0 (0 = off)");
+  requirePositive(hold_window_s, f + "hold_window_s");
+  requirePositive(hold_s, f + "hold_s");
+  requirePositive(hold_radius_m, f + "hold_radius_m");
   requirePositive(start_radius_m, f + "start_radius_m");
   motion.validate(f + "motion");
   if (termination_iterations < 1)

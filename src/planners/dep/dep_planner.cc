@@ -100,6 +100,8 @@ void DepPlanner::clear() {
   last_candidates_.clear();
   iterations_without_new_nodes_ = 0;
   outing_ = {};
+  cuts_.clear();
+  holds_.clear();
   low_yield_goals_ = 0;
   goal_floor_ = params_.min_goal_gain;
   unsticks_ = 0;
@@ -1029,6 +1031,7 @@ PlanningResult DepPlanner::finish(const PlanningRequest& request, Candidate best
   r.stats.emplace_back("low_yield", stats_.low_yield ? 1.0 : 0.0);
   r.stats.emplace_back("unseen_goals", stats_.unseen_goals ? 1.0 : 0.0);
   r.stats.emplace_back("islands_linked", static_cast<double>(stats_.islands_linked));
+  r.stats.emplace_back("held_goals", static_cast<double>(stats_.held_goals));
   // A trajectory to a goal (a replan's too) is an outing for the low-yield rule; an escape is not.
   outing_.active = goal;
   if (goal) {
@@ -1049,6 +1052,7 @@ PlanningResult DepPlanner::finish(const PlanningRequest& request, Candidate best
 PlanningResult DepPlanner::plan(const PlanningRequest& request, const TerminationCondition& stop) {
   if (!ready_) throw std::logic_error("DepPlanner::plan before setup()");
   stats_ = {};
+  if (request.replan) recordCut(request);
   // Replans neither sample nor update gains; after explore_every_s of nothing else, a full
   // iteration grows the roadmap and refreshes the gains, so that goals away from the people can
   // appear. Its candidates face the same threat check.
@@ -1342,10 +1346,18 @@ PlanningResult DepPlanner::explore(const PlanningRequest& request,
   const double threshold = std::max(params_.lambda0 * max_gain, goal_floor_);
   std::vector<Candidate> candidates;
   last_candidates_.clear();
-  for (const RoadmapNode& n : roadmap_.nodes()) {
-    if (!tree.reachable(n.id) || n.gain < threshold || !goalAllowed(n.id)) continue;
-    last_candidates_.push_back(n.id);
-    candidates.push_back(makeCandidate(tree, n.id, request.current));
+  for (int pass = 0; pass < 2 && candidates.empty(); ++pass) {
+    // Goals on hold only when nothing else is left.
+    for (const RoadmapNode& n : roadmap_.nodes()) {
+      if (!tree.reachable(n.id) || n.gain < threshold || !goalAllowed(n.id)) continue;
+      if (pass == 0 && held(n.position_m, request.time_s)) {
+        ++stats_.held_goals;
+        continue;
+      }
+      last_candidates_.push_back(n.id);
+      candidates.push_back(makeCandidate(tree, n.id, request.current));
+    }
+    if (stats_.held_goals == 0) break;
   }
   stats_.candidates = static_cast<int>(candidates.size());
   rank(candidates);
@@ -1407,6 +1419,34 @@ PlanningResult DepPlanner::explore(const PlanningRequest& request,
 
 // --- Replanning around moving obstacles ---
 
+void DepPlanner::recordCut(const PlanningRequest& request) {
+  // A replan while a goal's trajectory is flown, short of the goal, cuts it short.
+  if (params_.hold_cuts <= 0 || !outing_.active ||
+      (request.current.position_m - outing_.goal_m).norm() < 0.3)
+    return;
+  const double now = request.time_s;
+  std::erase_if(cuts_, [&](const GoalMark& c) { return c.time_s < now - params_.hold_window_s; });
+  std::erase_if(holds_, [&](const GoalMark& h) { return h.time_s <= now; });
+  cuts_.push_back({outing_.goal_m, now});
+  const auto near = [&](const GoalMark& c) {
+    return (c.goal_m - outing_.goal_m).norm() <= params_.hold_radius_m;
+  };
+  if (std::count_if(cuts_.begin(), cuts_.end(), near) < params_.hold_cuts) return;
+  holds_.push_back({outing_.goal_m, now + params_.hold_s});
+  std::erase_if(cuts_, near);
+  char line[160];
+  std::snprintf(line, sizeof(line), "dep: goal (%.2f, %.2f, %.2f) on hold until %.1f s",
+                outing_.goal_m.x(), outing_.goal_m.y(), outing_.goal_m.z(), now + params_.hold_s);
+  context_.log.debug(line);
+}
+
+bool DepPlanner::held(const Vec3& p, double now_s) const {
+  for (const GoalMark& h : holds_) {
+    if (h.time_s > now_s && (h.goal_m - p).norm() <= params_.hold_radius_m) return true;
+  }
+  return false;
+}
+
 PlanningResult DepPlanner::replan(const PlanningRequest& request) {
   // No sampling and no gain update: the existing roadmap and gains, a stricter lambda (fewer
   // candidates), and every path checked against the predicted obstacle motion.
@@ -1415,17 +1455,30 @@ PlanningResult DepPlanner::replan(const PlanningRequest& request) {
   PlanningResult r;
   // Every way from the robot is threatened: flee (evade() searches the static map).
   if (tree.size() == 0) return evade(request, tree);
-  double max_gain = 0.0;
-  for (const RoadmapNode& n : roadmap_.nodes()) {
-    if (tree.reachable(n.id) && n.gain > max_gain && goalAllowed(n.id)) max_gain = n.gain;
-  }
   std::vector<Candidate> candidates;
-  if (max_gain >= goal_floor_) {
-    const double threshold = std::max(params_.lambda_replan * max_gain, goal_floor_);
+  for (int pass = 0; pass < 2 && candidates.empty(); ++pass) {
+    // Goals on hold only when nothing else is left; the others set the threshold without them.
+    const auto usable = [&](const RoadmapNode& n) {
+      if (!tree.reachable(n.id) || !goalAllowed(n.id)) return false;
+      if (pass == 0 && held(n.position_m, request.time_s)) {
+        ++stats_.held_goals;
+        return false;
+      }
+      return true;
+    };
+    double max_gain = 0.0;
     for (const RoadmapNode& n : roadmap_.nodes()) {
-      if (!tree.reachable(n.id) || n.gain < threshold || !goalAllowed(n.id)) continue;
-      candidates.push_back(makeCandidate(tree, n.id, request.current));
+      if (usable(n) && n.gain > max_gain) max_gain = n.gain;
     }
+    if (max_gain >= goal_floor_) {
+      const double threshold = std::max(params_.lambda_replan * max_gain, goal_floor_);
+      for (const RoadmapNode& n : roadmap_.nodes()) {
+        if (n.gain >= threshold && tree.reachable(n.id) && goalAllowed(n.id) &&
+            (pass == 1 || !held(n.position_m, request.time_s)))
+          candidates.push_back(makeCandidate(tree, n.id, request.current));
+      }
+    }
+    if (stats_.held_goals == 0) break;
   }
   stats_.candidates = static_cast<int>(candidates.size());
   rank(candidates);

@@ -218,8 +218,17 @@ struct DepParams {
   /// roadmap otherwise (uav_corridor seeds 7 and 10 replanned for an hour at 12 % coverage).
   /// Default 30; 0 turns it off.
   double explore_every_s = 30.0;
-  EvadeParams evade;    ///< how escapes are scored (not in the paper)
-  PeopleParams people;  ///< exposure pricing once people are seen (not in the paper)
+  /// A goal whose trajectories were cut short (threatened or blocked in flight) this many times
+  /// within hold_window_s is put on hold for hold_s: goals within hold_radius_m of it are not
+  /// candidates then, unless nothing else is. People who cross one spot on a cycle otherwise draw
+  /// the robot into their lane again and again (a dep-noopt uav_corridor run: 150 contacts with
+  /// the same walker, one every 20 s; docs/dep-planner.md). Default 3; 0 turns it off.
+  int hold_cuts = 3;
+  double hold_window_s = 60.0;  ///< [s], default 60
+  double hold_s = 30.0;         ///< [s], default 30
+  double hold_radius_m = 1.0;   ///< [m], default 1
+  EvadeParams evade;            ///< how escapes are scored (not in the paper)
+  PeopleParams people;          ///< exposure pricing once people are seen (not in the paper)
 
   /// The defaults with the paper's Table I values: lambda0 0.5 (the only default that differs).
   static DepParams paper();

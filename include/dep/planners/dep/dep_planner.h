@@ -37,6 +37,7 @@ struct DepIterationStats {
   bool low_yield = false;        ///< the trajectory just finished fell short (the low-yield rule)
   bool unseen_goals = false;     ///< goals below min_goal_gain taken: much is unseen (census)
   int islands_linked = 0;        ///< unreachable goal nodes joined by linkIslands()
+  int held_goals = 0;            ///< reachable goals left out because they are on hold
   bool judged = false;           ///< the trajectory just finished was judged (reached its goal)
   double outing_gain = 0.0;      ///< the path gain it was chosen for
   double outing_revealed = 0.0;  ///< voxels it made known
@@ -227,6 +228,15 @@ class DepPlanner final : public ExplorationPlanner {
     std::int64_t known = 0;  // map voxels known when it was planned
   };
   Outing outing_;
+  // Goals whose trajectories were cut short in flight, and goals on hold (hold_cuts).
+  struct GoalMark {
+    Vec3 goal_m;
+    double time_s;  // when it was cut / until when it is held
+  };
+  std::vector<GoalMark> cuts_;
+  std::vector<GoalMark> holds_;
+  void recordCut(const PlanningRequest& request);
+  [[nodiscard]] bool held(const Vec3& p, double now_s) const;
   int low_yield_goals_ = 0;
   // Goals need at least this gain: min_goal_gain, or less when the census says much is unseen
   // (set by every exploration iteration, used by the replans that follow).
