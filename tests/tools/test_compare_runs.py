@@ -3,6 +3,7 @@
 worked out by hand, the exact sign-flip p-value against full enumeration, and bad input."""
 import itertools
 import json
+import random
 import subprocess
 import sys
 import tempfile
@@ -38,7 +39,6 @@ def row(out, scenario, planner):
 
 class SignFlip(unittest.TestCase):
     def test_exact_matches_enumeration(self):
-        import random
         rng = random.Random(3)
         for d in ([3, -1, 2, 0, 1], [1, 1, 1, 1], [5], [2, -2], [0, 0]):
             nz = [x for x in d if x != 0]
@@ -51,7 +51,6 @@ class SignFlip(unittest.TestCase):
             self.assertAlmostEqual(compare_runs.sign_flip_p(d, 1000, rng), want)
 
     def test_all_one_way_is_unlikely_by_chance(self):
-        import random
         # Ten seeds each one contact better: only the two all-same-sign flips reach |10|.
         self.assertAlmostEqual(compare_runs.sign_flip_p([-1] * 10, 1000, random.Random(1)),
                                2 / 2 ** 10)
@@ -61,7 +60,6 @@ class SignFlip(unittest.TestCase):
         self.assertLess(p, 0.005)
 
     def test_bootstrap_interval_holds_the_mean(self):
-        import random
         lo, hi = compare_runs.bootstrap_interval([1.0, 2.0, 3.0, 10.0], 2000, random.Random(2))
         self.assertLessEqual(lo, 4.0)
         self.assertGreaterEqual(hi, 4.0)

@@ -1185,8 +1185,7 @@ PlanningResult DepPlanner::explore(const PlanningRequest& request,
   // The low-yield rule: judge the last trajectory once the robot has reached its goal (one cut
   // short by people or by a failed check proves nothing).
   const std::int64_t known = context_.map->knownCount();
-  const bool reached_goal =
-      outing_.active && (request.current.position_m - outing_.goal_m).norm() < 0.3;
+  const bool reached_goal = reachedOutingGoal(request.current.position_m);
   if (reached_goal) {
     const auto revealed = static_cast<double>(known - outing_.known);
     stats_.judged = true;
@@ -1346,19 +1345,21 @@ PlanningResult DepPlanner::explore(const PlanningRequest& request,
   const double threshold = std::max(params_.lambda0 * max_gain, goal_floor_);
   std::vector<Candidate> candidates;
   last_candidates_.clear();
-  for (int pass = 0; pass < 2 && candidates.empty(); ++pass) {
-    // Goals on hold only when nothing else is left.
+  // Goals on hold only when nothing else is left.
+  const std::vector<char> held = heldNodes(request.time_s);
+  const auto collect = [&](bool skip_held) {
     for (const RoadmapNode& n : roadmap_.nodes()) {
       if (!tree.reachable(n.id) || n.gain < threshold || !goalAllowed(n.id)) continue;
-      if (pass == 0 && held(n.position_m, request.time_s)) {
+      if (skip_held && held[static_cast<std::size_t>(n.id)]) {
         ++stats_.held_goals;
         continue;
       }
       last_candidates_.push_back(n.id);
       candidates.push_back(makeCandidate(tree, n.id, request.current));
     }
-    if (stats_.held_goals == 0) break;
-  }
+  };
+  collect(!held.empty());
+  if (candidates.empty() && stats_.held_goals > 0) collect(false);
   stats_.candidates = static_cast<int>(candidates.size());
   rank(candidates);
   // Intermediate nodes may carry stale gains; refresh those of the best few paths and re-score.
@@ -1419,10 +1420,13 @@ PlanningResult DepPlanner::explore(const PlanningRequest& request,
 
 // --- Replanning around moving obstacles ---
 
+bool DepPlanner::reachedOutingGoal(const Vec3& robot_m) const {
+  return outing_.active && (robot_m - outing_.goal_m).norm() < 0.3;
+}
+
 void DepPlanner::recordCut(const PlanningRequest& request) {
   // A replan while a goal's trajectory is flown, short of the goal, cuts it short.
-  if (params_.hold_cuts <= 0 || !outing_.active ||
-      (request.current.position_m - outing_.goal_m).norm() < 0.3)
+  if (params_.hold_cuts <= 0 || !outing_.active || reachedOutingGoal(request.current.position_m))
     return;
   const double now = request.time_s;
   std::erase_if(cuts_, [&](const GoalMark& c) { return c.time_s < now - params_.hold_window_s; });
@@ -1440,11 +1444,15 @@ void DepPlanner::recordCut(const PlanningRequest& request) {
   context_.log.debug(line);
 }
 
-bool DepPlanner::held(const Vec3& p, double now_s) const {
+std::vector<char> DepPlanner::heldNodes(double now_s) const {
+  std::vector<char> held;
   for (const GoalMark& h : holds_) {
-    if (h.time_s > now_s && (h.goal_m - p).norm() <= params_.hold_radius_m) return true;
+    if (h.time_s <= now_s) continue;
+    if (held.empty()) held.assign(roadmap_.nodeCount(), 0);
+    for (const Neighbor& nb : roadmap_.index().radius(h.goal_m, params_.hold_radius_m))
+      held[static_cast<std::size_t>(nb.id)] = 1;
   }
-  return false;
+  return held;
 }
 
 PlanningResult DepPlanner::replan(const PlanningRequest& request) {
@@ -1456,30 +1464,29 @@ PlanningResult DepPlanner::replan(const PlanningRequest& request) {
   // Every way from the robot is threatened: flee (evade() searches the static map).
   if (tree.size() == 0) return evade(request, tree);
   std::vector<Candidate> candidates;
-  for (int pass = 0; pass < 2 && candidates.empty(); ++pass) {
-    // Goals on hold only when nothing else is left; the others set the threshold without them.
-    const auto usable = [&](const RoadmapNode& n) {
-      if (!tree.reachable(n.id) || !goalAllowed(n.id)) return false;
-      if (pass == 0 && held(n.position_m, request.time_s)) {
-        ++stats_.held_goals;
-        return false;
-      }
-      return true;
-    };
+  // Goals on hold only when nothing else is left; the others set the threshold without them.
+  const std::vector<char> held = heldNodes(request.time_s);
+  const auto collect = [&](bool skip_held) {
+    std::vector<NodeId> goals;
     double max_gain = 0.0;
     for (const RoadmapNode& n : roadmap_.nodes()) {
-      if (usable(n) && n.gain > max_gain) max_gain = n.gain;
-    }
-    if (max_gain >= goal_floor_) {
-      const double threshold = std::max(params_.lambda_replan * max_gain, goal_floor_);
-      for (const RoadmapNode& n : roadmap_.nodes()) {
-        if (n.gain >= threshold && tree.reachable(n.id) && goalAllowed(n.id) &&
-            (pass == 1 || !held(n.position_m, request.time_s)))
-          candidates.push_back(makeCandidate(tree, n.id, request.current));
+      if (!tree.reachable(n.id) || !goalAllowed(n.id)) continue;
+      if (skip_held && held[static_cast<std::size_t>(n.id)]) {
+        ++stats_.held_goals;
+        continue;
       }
+      goals.push_back(n.id);
+      max_gain = std::max(max_gain, n.gain);
     }
-    if (stats_.held_goals == 0) break;
-  }
+    if (max_gain < goal_floor_) return;
+    const double threshold = std::max(params_.lambda_replan * max_gain, goal_floor_);
+    for (NodeId id : goals) {
+      if (roadmap_.node(id).gain >= threshold)
+        candidates.push_back(makeCandidate(tree, id, request.current));
+    }
+  };
+  collect(!held.empty());
+  if (candidates.empty() && stats_.held_goals > 0) collect(false);
   stats_.candidates = static_cast<int>(candidates.size());
   rank(candidates);
   for (Candidate& c : candidates) {

@@ -235,8 +235,10 @@ class DepPlanner final : public ExplorationPlanner {
   };
   std::vector<GoalMark> cuts_;
   std::vector<GoalMark> holds_;
+  [[nodiscard]] bool reachedOutingGoal(const Vec3& robot_m) const;
   void recordCut(const PlanningRequest& request);
-  [[nodiscard]] bool held(const Vec3& p, double now_s) const;
+  // Per node id, 1 for the nodes on hold at now_s; empty when none is.
+  [[nodiscard]] std::vector<char> heldNodes(double now_s) const;
   int low_yield_goals_ = 0;
   // Goals need at least this gain: min_goal_gain, or less when the census says much is unseen
   // (set by every exploration iteration, used by the replans that follow).
