@@ -193,6 +193,7 @@ OccupancyMap::OccupancyMap(const OccupancyMapParams& params, const Aabb& bounds)
   const auto n = static_cast<std::size_t>(range_.count());
   log_odds_.assign(n, 0.0f);
   state_.assign(n, kUnknownByte);
+  ever_hit_.assign(n, 0);
   mark_.assign(n, 0u);
   slot_.assign(n, 0);
 }
@@ -250,6 +251,7 @@ void OccupancyMap::applyMiss(std::int64_t k, MapUpdate& update) {
 }
 
 void OccupancyMap::applyHit(std::int64_t k, MapUpdate& update) {
+  ever_hit_[k] = 1;
   const float prior = state_[k] == kUnknownByte ? 0.0f : log_odds_[k];
   setLogOdds(k, std::clamp(prior + hit_, clamp_min_, clamp_max_), update);
 }
@@ -267,11 +269,13 @@ bool OccupancyMap::setState(const VoxelIndex& index, VoxelState state, MapUpdate
   if (state == VoxelState::kUnknown) {
     state_[k] = kUnknownByte;
     log_odds_[k] = 0.0f;
+    ever_hit_[k] = 0;
     --known_count_;
     if (before == VoxelState::kOccupied) --occupied_count_;
     update.record(lattice_, index, before, state);
   } else {
     const std::int64_t updated = update.voxels_updated;
+    if (state == VoxelState::kOccupied) ever_hit_[k] = 1;
     setLogOdds(k, state == VoxelState::kOccupied ? clamp_max_ : clamp_min_, update);
     update.voxels_updated = updated;  // a direct write is not a sensor update
   }
@@ -281,6 +285,7 @@ bool OccupancyMap::setState(const VoxelIndex& index, VoxelState state, MapUpdate
 void OccupancyMap::clear() {
   std::fill(log_odds_.begin(), log_odds_.end(), 0.0f);
   std::fill(state_.begin(), state_.end(), kUnknownByte);
+  std::fill(ever_hit_.begin(), ever_hit_.end(), std::uint8_t{0});
   known_count_ = 0;
   occupied_count_ = 0;
 }

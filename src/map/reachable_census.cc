@@ -55,13 +55,14 @@ void dilate(std::vector<std::uint8_t>& mask, std::vector<std::uint8_t>& tmp, con
 // Per column, the first known voxel from the grid's bottom (or top); if it is occupied and seen
 // from the far side, the unknown run between it and the grid's end is marked in `blocked`
 // (padded layout).
-void closeColumnEnds(const OccupancyMap& map, const Padded& g, bool from_bottom,
+void closeColumnEnds(const OccupancyMap& map, const Padded& g, bool from_bottom, bool hit_caps,
                      std::vector<std::int32_t>& first, std::vector<std::uint8_t>& blocked) {
   constexpr auto kUnknown = static_cast<std::uint8_t>(VoxelState::kUnknown);
   constexpr auto kOccupied = static_cast<std::uint8_t>(VoxelState::kOccupied);
   constexpr auto kFree = static_cast<std::uint8_t>(VoxelState::kFree);
   const VoxelBlockRange& range = map.range();
   const std::uint8_t* s = map.stateData();
+  const std::uint8_t* hit = map.everHitData();
   const std::int64_t dx = range.dims.x(), dy = range.dims.y(), dz = range.dims.z();
   const std::int64_t layer = dx * dy;
   first.assign(static_cast<std::size_t>(layer), -1);  // steps from the end; -1: none known yet
@@ -86,7 +87,11 @@ void closeColumnEnds(const OccupancyMap& map, const Padded& g, bool from_bottom,
             if (s[beyond * layer + yy * dx + xx] == kFree) return true;
         return false;
       };
-      f = row[i] == kOccupied && seenSide() ? static_cast<std::int32_t>(step) : 0;
+      // With hit_caps a free voxel some ray ended in caps the run too: a surface inside its
+      // voxel layer, read free where rays grazing over it outnumber those ending on it.
+      const bool surface =
+          row[i] == kOccupied || (hit_caps && row[i] == kFree && hit[z * layer + i] != 0);
+      f = surface && seenSide() ? static_cast<std::int32_t>(step) : 0;
       --open_columns;
     }
   }
@@ -138,9 +143,9 @@ ReachableCensus regionOf(const OccupancyMap& map, const Vec3& robot_m, const Vec
       }
   }
   if (options.close_feet)
-    closeColumnEnds(map, g, /*from_bottom=*/true, scratch.first_known, blocked);
+    closeColumnEnds(map, g, /*from_bottom=*/true, options.hit_caps, scratch.first_known, blocked);
   if (options.close_tops)
-    closeColumnEnds(map, g, /*from_bottom=*/false, scratch.first_known, blocked);
+    closeColumnEnds(map, g, /*from_bottom=*/false, options.hit_caps, scratch.first_known, blocked);
   // The padding walls the flood in. Set before the box dilation, it also keeps the box inside
   // the grid; cleared, it leaves the grid's edge open (the closing above may have marked it).
   const auto setPadding = [&](std::uint8_t v) {

@@ -283,6 +283,44 @@ TEST(OccupancyMap, MovingObstacleIsClearedByLaterFreeRays) {
   }
 }
 
+TEST(OccupancyMap, EverHitMarksEndVoxelsAndOutlivesLaterMisses) {
+  const CameraModel camera{CameraParams{}};
+  test::AnalyticScene with_box = wallAt(3.63);
+  with_box.boxes.push_back(Aabb(Vec3(1.53, -0.41, -0.57), Vec3(1.97, 0.33, 0.49)));
+  const Pose pose{Vec3(0.05, 0.05, 0.05), 0.0};
+  OccupancyMap map(OccupancyMapParams{}, kBounds);
+  map.integrate(with_box.render(camera, pose), camera);
+  // After one frame a voxel is hit exactly when it is occupied: hits win within a frame.
+  std::vector<VoxelIndex> box_voxels;
+  for (std::int64_t k = 0; k < map.range().count(); ++k) {
+    const VoxelIndex i = map.range().fromLinear(k);
+    ASSERT_EQ(map.everHit(i), map.state(i) == VoxelState::kOccupied) << k;
+    if (map.everHit(i) && map.lattice().center(i).x() < 3.0) box_voxels.push_back(i);
+  }
+  ASSERT_GT(box_voxels.size(), 10u);
+  EXPECT_EQ(map.everHitData()[map.range().linear(box_voxels.front())], 1);
+  // The box goes; three frames of misses free its voxels, which stay marked as hit.
+  const DepthImage empty = wallAt(3.63).render(camera, pose);
+  for (int frame = 0; frame < 3; ++frame) map.integrate(empty, camera);
+  for (const VoxelIndex& i : box_voxels) {
+    EXPECT_EQ(map.state(i), VoxelState::kFree);
+    EXPECT_TRUE(map.everHit(i));
+  }
+  // Set directly: occupied counts as a hit, free does not, unknown and clear() forget it.
+  const VoxelIndex far = map.lattice().indexOf(Vec3(5.5, 2.5, 1.2));
+  ASSERT_EQ(map.state(far), VoxelState::kUnknown);
+  map.setState(far, VoxelState::kFree);
+  EXPECT_FALSE(map.everHit(far));
+  map.setState(far, VoxelState::kOccupied);
+  map.setState(far, VoxelState::kFree);
+  EXPECT_TRUE(map.everHit(far));
+  map.setState(far, VoxelState::kUnknown);
+  EXPECT_FALSE(map.everHit(far));
+  map.clear();
+  for (const VoxelIndex& i : box_voxels) EXPECT_FALSE(map.everHit(i));
+  EXPECT_FALSE(map.everHit(map.range().min - VoxelIndex::Ones())) << "outside the grid";
+}
+
 TEST(OccupancyMap, MapUpdateReportsWhatChanged) {
   OccupancyMap map(OccupancyMapParams{}, kBounds);
   const CameraModel camera{CameraParams{}};

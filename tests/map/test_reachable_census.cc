@@ -28,8 +28,9 @@ std::vector<VoxelIndex> allVoxels(const OccupancyMap& map) {
 // their metric boxes overlap with positive volume.
 // Closing: an unknown voxel with an occupied one at most `close` voxels away on every axis
 // counts as occupied, and so does one whose column is unknown from it to the grid's bottom (top)
-// under (over) an occupied voxel, with close_feet (close_tops). Inside the grid: every voxel the
-// box overlaps is a voxel of the grid.
+// under (over) an occupied voxel, with close_feet (close_tops), or under (over) a free one a ray
+// has ended in, with hit_caps as well. Inside the grid: every voxel the box overlaps is a voxel of
+// the grid.
 ReachableCensus reachableOracle(const OccupancyMap& map, const Vec3& robot_m, const Vec3& half,
                                 const CensusOptions& options,
                                 std::set<std::array<int, 3>>* region = nullptr) {
@@ -47,7 +48,8 @@ ReachableCensus reachableOracle(const OccupancyMap& map, const Vec3& robot_m, co
       if (map.state(v) != VoxelState::kUnknown) return false;
     for (VoxelIndex v = w - VoxelIndex(0, 0, dz); map.contains(v); v.z() -= dz) {
       if (map.state(v) == VoxelState::kUnknown) continue;
-      if (map.state(v) != VoxelState::kOccupied) return false;
+      const bool hit_cap = options.hit_caps && map.everHit(v);
+      if (map.state(v) != VoxelState::kOccupied && !hit_cap) return false;
       for (int dx = -1; dx <= 1; ++dx)  // a known free voxel beyond the cap, next to its column
         for (int dy = -1; dy <= 1; ++dy)
           if (map.state(VoxelIndex(v + VoxelIndex(dx, dy, -dz))) == VoxelState::kFree) return true;
@@ -142,10 +144,16 @@ TEST(ReachableCensus, MatchesADirectFloodOnRandomMaps) {
     OccupancyMap map(OccupancyMapParams{}, bounds);
     const double p_occ = rng.uniform(0.0, 0.06);
     const double p_free = rng.uniform(0.2, 0.7);
+    const double p_hit_free = rng.uniform(0.0, 0.3);
     for (const VoxelIndex& v : allVoxels(map)) {
       const double u = rng.uniform(0.0, 1.0);
-      map.setState(v, u < p_occ ? VoxelState::kOccupied
-                                : (u < p_occ + p_free ? VoxelState::kFree : VoxelState::kUnknown));
+      const VoxelState state =
+          u < p_occ ? VoxelState::kOccupied
+                    : (u < p_occ + p_free ? VoxelState::kFree : VoxelState::kUnknown);
+      // Some free voxels were hit before: occupied first, then free.
+      if (state == VoxelState::kFree && rng.uniform(0.0, 1.0) < p_hit_free)
+        map.setState(v, VoxelState::kOccupied);
+      map.setState(v, state);
     }
     // The robot box of the defaults and a thinner one (zero overlap along z).
     const Vec3 half = trial % 2 == 0 ? Vec3(0.2, 0.2, 0.15) : Vec3(0.3, 0.1, 0.1);
@@ -154,6 +162,7 @@ TEST(ReachableCensus, MatchesADirectFloodOnRandomMaps) {
     options.close_feet = trial % 5 < 2;
     options.close_tops = (trial / 2) % 3 == 0;
     options.open_keeps_columns = (trial / 3) % 2 == 0;
+    options.hit_caps = (trial / 4) % 2 == 0;
     const ReachableCensus got = censusReachable(map, robot, half, options);
     const ReachableCensus want = reachableOracle(map, robot, half, options);
     ASSERT_EQ(got.valid, want.valid) << trial;
@@ -172,6 +181,7 @@ TEST(ReachableCensus, MatchesADirectFloodOnRandomMaps) {
     if (options.open_keeps_columns) {
       wide.close_feet = options.close_feet;
       wide.close_tops = options.close_tops;
+      wide.hit_caps = options.hit_caps;
     }
     const ReachableCensus open = reachableOracle(map, robot, half, wide, &open_set);
     (void)reachableOracle(map, robot, half, options, &narrow_set);
@@ -308,6 +318,49 @@ TEST(ReachableCensus, WhatStandsOnTheFloorIsSolidUnderItsSeenTop) {
   const ReachableCensus plain = censusReachable(ceiling, robot, half, options);
   options.close_feet = true;
   EXPECT_EQ(censusReachable(ceiling, robot, half, options).unknown, plain.unknown);
+}
+
+TEST(ReachableCensus, ATopReadFreeWhereRaysGrazedItStillClosesWithHitCaps) {
+  // The stage's top is seen all over, but a 5 x 5 patch of it reads free: rays ended on it there
+  // (hits), and more rays grazed over it later (misses).
+  const Vec3 half(0.2, 0.2, 0.15);
+  const Vec3 robot(0.5, 1.5, 0.9);
+  const VoxelIndex lo = hallAndStage().range().min;
+  const auto withPatch = [&](bool hit) {
+    OccupancyMap map = hallAndStage();
+    for (int x = 14; x < 19; ++x)
+      for (int y = 5; y < 10; ++y) {
+        const VoxelIndex v = lo + VoxelIndex(x, y, 3);
+        if (hit) map.setState(v, VoxelState::kOccupied);
+        map.setState(v, VoxelState::kFree);
+      }
+    return map;
+  };
+  CensusOptions options{0, true};
+  options.close_feet = true;
+  const OccupancyMap grazed = withPatch(true);
+  const ReachableCensus feet = censusReachable(grazed, robot, half, options);
+  ASSERT_TRUE(feet.valid);
+  EXPECT_GE(feet.unknown, 3 * 3 * 3) << "the box goes down under the free patch";
+  options.hit_caps = true;
+  const ReachableCensus capped = censusReachable(grazed, robot, half, options);
+  ASSERT_TRUE(capped.valid);
+  EXPECT_LT(capped.reached, feet.reached);
+  // As if the stage's inside were known to be solid: the same voxels reached.
+  OccupancyMap solid = withPatch(true);
+  for (int x = 8; x < 25; ++x)
+    for (int y = 0; y < 15; ++y)
+      for (int z = 0; z < 3; ++z) solid.setState(lo + VoxelIndex(x, y, z), VoxelState::kOccupied);
+  options.hit_caps = false;
+  EXPECT_EQ(capped.reached, censusReachable(solid, robot, half, options).reached);
+  // A patch no ray ended in (open space seen through) stays open.
+  options.hit_caps = true;
+  EXPECT_EQ(censusReachable(withPatch(false), robot, half, options).reached, feet.reached);
+  // Without the column rules hit_caps closes nothing.
+  options.close_feet = false;
+  const ReachableCensus plain = censusReachable(grazed, robot, half, options);
+  options.hit_caps = false;
+  EXPECT_EQ(plain.reached, censusReachable(grazed, robot, half, options).reached);
 }
 
 TEST(ReachableCensus, TheSpaceAboveARoofSeenFromBelowIsClosedWithCloseTops) {

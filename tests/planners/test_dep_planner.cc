@@ -535,6 +535,39 @@ TEST(DepPlanner, TheInsideOfAStageSeenFromAboveIsNotCountedAsUnseen) {
   EXPECT_EQ(without.status, PlanningStatus::kTrajectory) << without.message;
 }
 
+TEST(DepPlanner, AStageTopReadFreeWhereRaysGrazedItStillClosesTheInside) {
+  // The same stage, its sides seen whole, but its top reads free but for its rim: rays ended on
+  // it (hits), and more rays grazed over it later (misses). The flood would go down through it
+  // and take the inside for unseen space; with census_hit_caps the top caps the inside as the
+  // rim does, and the run is complete.
+  const auto plan = [](bool hit_caps) {
+    World w({Vec3(3, 4, 1.5)}, 100.0);
+    const VoxelIndex lo = w.map.lattice().indexOf(Vec3(8.1, 0.5, 0.1));
+    const VoxelIndex n(15, 35, 8);
+    for (int x = 0; x < n.x(); ++x)
+      for (int y = 0; y < n.y(); ++y)
+        for (int z = 0; z < n.z(); ++z) {
+          const VoxelIndex v = lo + VoxelIndex(x, y, z);
+          const bool top = z == n.z() - 1;
+          const bool side = z > 0 && (x == 0 || y == 0 || x == n.x() - 1 || y == n.y() - 1);
+          const bool patch = top && x > 0 && y > 0 && x < n.x() - 1 && y < n.y() - 1;
+          w.map.setState(v, top || side ? VoxelState::kOccupied : VoxelState::kUnknown);
+          if (patch) w.map.setState(v, VoxelState::kFree);  // hit first, then missed
+        }
+    w.esdf->recompute(w.map);
+    DepParams p = noRefine();
+    p.min_goal_gain = 1.0;
+    p.census_hit_caps = hit_caps;
+    DepPlanner planner(p);
+    planner.setup(w.context);
+    return planner.plan(requestAt(Vec3(3, 4, 1.5)), {});
+  };
+  const PlanningResult capped = plan(true);
+  EXPECT_EQ(capped.status, PlanningStatus::kComplete) << capped.message;
+  const PlanningResult open = plan(false);
+  EXPECT_EQ(open.status, PlanningStatus::kTrajectory) << open.message;
+}
+
 TEST(DepPlanner, SmallGoalsAreTakenWhileTheCensusSaysMuchIsUnseen) {
   // The hall is known but for a 4 x 5 x 1.6 m block of open space away from the walls, which the
   // robot sees into. min_goal_gain is set above every node's gain, so the gain rule alone would

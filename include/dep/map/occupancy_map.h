@@ -103,7 +103,7 @@ struct MapUpdate {
 
 /// A dense log-odds occupancy grid over a fixed box (the exploration bounds), on the world-anchored
 /// VoxelLattice. Dense because exploration bounds are known up front and small enough (a
-/// 40 x 30 x 3 m volume is 450k voxels, 13 bytes each here: ~6 MB) and a flat array makes ray
+/// 40 x 30 x 3 m volume is 450k voxels, 14 bytes each here: ~6 MB) and a flat array makes ray
 /// traversal and neighbour queries a few loads each (see docs/maps.md for the dense vs hashed
 /// benchmark).
 ///
@@ -184,6 +184,14 @@ class OccupancyMap {
 
   /// Raw states, one byte (a VoxelState) per voxel in range().linear() order, for hot loops.
   [[nodiscard]] const std::uint8_t* stateData() const { return state_.data(); }
+  /// True if some ray has ended in the voxel (a hit) since it was last unknown, whatever its
+  /// state now; setState(kOccupied) counts as a hit. A surface lying inside its voxel is hit by
+  /// the rays that end on it and missed by those that graze over it, and may read free. O(1).
+  [[nodiscard]] bool everHit(const VoxelIndex& index) const {
+    return contains(index) && ever_hit_[range_.linear(index)] != 0;
+  }
+  /// everHit() as one byte (0 or 1) per voxel in range().linear() order, for hot loops.
+  [[nodiscard]] const std::uint8_t* everHitData() const { return ever_hit_.data(); }
 
  private:
   void applyMiss(std::int64_t k, MapUpdate& update);
@@ -198,8 +206,9 @@ class OccupancyMap {
   VoxelBlockRange range_;
   float hit_, miss_, clamp_min_, clamp_max_, threshold_;  // log-odds
 
-  std::vector<float> log_odds_;      // meaningful only where state_ != kUnknown
-  std::vector<std::uint8_t> state_;  // VoxelState per voxel
+  std::vector<float> log_odds_;         // meaningful only where state_ != kUnknown
+  std::vector<std::uint8_t> state_;     // VoxelState per voxel
+  std::vector<std::uint8_t> ever_hit_;  // 1 once a ray has ended in the voxel
   std::int64_t known_count_ = 0;
   std::int64_t occupied_count_ = 0;
 

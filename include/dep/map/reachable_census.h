@@ -72,6 +72,12 @@ struct CensusOptions {
   /// The same upwards: unknown voxels over an occupied one seen from below, up to the grid's top
   /// layer with no known voxel between, count as occupied (the space above a roof). false = off.
   bool close_tops = false;
+  /// With close_feet (close_tops): a free voxel that some ray has ended in
+  /// (OccupancyMap::everHit) caps a run as an occupied one does. A surface lying inside its voxel
+  /// layer (a stage's top at 0.9 m, in the 0.8-1.0 m layer) is hit by the rays that end on it and
+  /// missed by those that graze over it, so a seen top is a patchwork of occupied and free voxels
+  /// whose free ones would open the solid under it. false = off.
+  bool hit_caps = false;
   /// The open census of report_sealed keeps close_feet and close_tops, so that only what the
   /// closing by close_unknown_voxels cuts off is reported as sealed. false = the open census
   /// drops them too.

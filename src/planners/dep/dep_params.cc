@@ -58,6 +58,7 @@ void visit(DepParams& p, const FieldVisitor& v) {
   v.integer("census_close_voxels", p.census_close_voxels);
   v.flag("census_close_feet", p.census_close_feet);
   v.flag("census_close_tops", p.census_close_tops);
+  v.flag("census_hit_caps", p.census_hit_caps);
   v.flag("census_guard_columns", p.census_guard_columns);
   v.real("census_dark_fraction", p.census_dark_fraction);
   v.real("unseen_goal_factor", p.unseen_goal_factor);
