@@ -13,7 +13,11 @@ Each contact in `dynamic_collision_causes` falls in one class:
   dodged by any planner;
 - lost from view: seen long enough before, but not tracked in the 3 s before the contact (the
   session's tracked_before window): the person came back out of view;
-- tracked: tracked in the 3 s before and seen at least the dodge time before: the planner knew.
+- tracked out of view: tracked in the 3 s before (a track coasting on its last velocity), but out
+  of the camera's view for more than the dodge time before the contact: the person turned or
+  came on where the camera did not look;
+- tracked: tracked in the 3 s before, seen at least the dodge time before, and in view within the
+  dodge time before the contact: the planner knew.
 Per scenario it prints the counts; --runs adds one row per contact.
 """
 import argparse
@@ -37,10 +41,13 @@ def classify(c, dodge_s):
         return "seen too late"
     if not c.get("tracked_before"):
         return "lost from view"
+    in_view = c.get("last_in_view_s")
+    if in_view is None or c["time_s"] - in_view > dodge_s:
+        return "tracked out of view"
     return "tracked"
 
 
-CLASSES = ["never seen", "seen too late", "lost from view", "tracked"]
+CLASSES = ["never seen", "seen too late", "lost from view", "tracked out of view", "tracked"]
 
 
 def main():
