@@ -52,9 +52,9 @@ void dilate(std::vector<std::uint8_t>& mask, std::vector<std::uint8_t>& tmp, con
   pass(nx * g.ny, g.nz, r.z());
 }
 
-// Per column, the first known voxel from the grid's bottom (or top); if it is occupied and seen
-// from the far side, the unknown run between it and the grid's end is marked in `blocked`
-// (padded layout).
+// Per column, the first known voxel from the grid's bottom (or top); if it is occupied (with
+// hit_caps: or free but once hit) and seen from the far side, the unknown run between it and the
+// grid's end is marked in `blocked` (padded layout).
 void closeColumnEnds(const OccupancyMap& map, const Padded& g, bool from_bottom, bool hit_caps,
                      std::vector<std::int32_t>& first, std::vector<std::uint8_t>& blocked) {
   constexpr auto kUnknown = static_cast<std::uint8_t>(VoxelState::kUnknown);
