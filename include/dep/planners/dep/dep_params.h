@@ -169,10 +169,11 @@ struct DepParams {
   /// from below (a tunnel's roof slabs reaching above the bounds) is not counted as unseen.
   bool census_close_tops = true;
   /// With the column rules, a free voxel some ray has ended in caps a run as an occupied one
-  /// does (CensusOptions::hit_caps), default true: a top lying inside its voxel layer, read as a
-  /// patchwork of hits and grazing misses, then does not open the solid under it to the estimate
-  /// (docs/dep-planner.md).
-  bool census_hit_caps = true;
+  /// does (CensusOptions::hit_caps), default false: a top lying inside its voxel layer, read as a
+  /// patchwork of hits and grazing misses, then does not open the solid under it to the estimate.
+  /// The estimate gets closer to the truth, but over 20 auditorium seeds the runs did not end
+  /// sooner (docs/dep-planner.md).
+  bool census_hit_caps = false;
   /// The dark guard (census_dark_fraction) also judges what the column rules cut off: the open
   /// census then drops them too. Default false: the open census keeps them, and only what the
   /// closing by census_close_voxels seals is judged. The column rules close unknown runs only, so
