@@ -496,33 +496,54 @@ TEST(DepPlanner, TheClosedCensusEndsARunOnlyWhereWhatItSealedOffIsDark) {
   EXPECT_EQ(seen.status, PlanningStatus::kTrajectory) << seen.message;
 }
 
+const VoxelIndex kStage(15, 35, 8);
+
+// The hall of World with a stage (x 8-11 m, 1.6 m high: 15 x 35 x 8 voxels from
+// (8.1, 0.5, 0.1)). `mark(map, voxel, local)` sets each of the stage's voxels (`local` counts
+// from its corner); DEP with `set` applied to noRefine() then plans from (3, 4, 1.5).
+PlanningResult planBesideAStage(
+    const std::function<void(OccupancyMap&, const VoxelIndex&, const VoxelIndex&)>& mark,
+    const std::function<void(DepParams&)>& set) {
+  World w({Vec3(3, 4, 1.5)}, 100.0);
+  const VoxelIndex lo = w.map.lattice().indexOf(Vec3(8.1, 0.5, 0.1));
+  for (int x = 0; x < kStage.x(); ++x)
+    for (int y = 0; y < kStage.y(); ++y)
+      for (int z = 0; z < kStage.z(); ++z) {
+        const VoxelIndex local(x, y, z);
+        mark(w.map, lo + local, local);
+      }
+  w.esdf->recompute(w.map);
+  DepParams p = noRefine();
+  p.min_goal_gain = 1.0;
+  set(p);
+  DepPlanner planner(p);
+  planner.setup(w.context);
+  return planner.plan(requestAt(Vec3(3, 4, 1.5)), {});
+}
+
+// The stage's top layer, and its sides (all but the bottom layer).
+bool stageTop(const VoxelIndex& v) { return v.z() == kStage.z() - 1; }
+bool stageSide(const VoxelIndex& v) {
+  return v.z() > 0 &&
+         (v.x() == 0 || v.y() == 0 || v.x() == kStage.x() - 1 || v.y() == kStage.y() - 1);
+}
+
 TEST(DepPlanner, TheInsideOfAStageSeenFromAboveIsNotCountedAsUnseen) {
-  // The hall is known but for a stage (x 8-11 m, 1.6 m high): its top and sides are seen, the
-  // floor under it and its inside are not, and its west face has an unseen 1 x 1.2 m patch, too
-  // wide for the closing to seal. Through it the flood takes the inside (a tenth of the hall) for
-  // unseen space; with census_close_feet the inside is solid down to the floor and the run is
-  // complete.
+  // The stage's top and sides are seen, the floor under it and its inside are not, and its west
+  // face has an unseen 1 x 1.2 m patch, too wide for the closing to seal. Through it the flood
+  // takes the inside (a tenth of the hall) for unseen space; with census_close_feet the inside
+  // is solid down to the floor and the run is complete.
   const auto plan = [](bool feet, bool guard) {
-    World w({Vec3(3, 4, 1.5)}, 100.0);
-    const VoxelIndex lo = w.map.lattice().indexOf(Vec3(8.1, 0.5, 0.1));
-    const VoxelIndex n(15, 35, 8);
-    for (int x = 0; x < n.x(); ++x)
-      for (int y = 0; y < n.y(); ++y)
-        for (int z = 0; z < n.z(); ++z) {
-          const bool top = z == n.z() - 1;
-          const bool side = z > 0 && (x == 0 || y == 0 || x == n.x() - 1 || y == n.y() - 1);
-          const bool patch = x == 0 && std::abs(y - 17) <= 2 && z >= 1 && z <= 6;
-          w.map.setState(lo + VoxelIndex(x, y, z),
-                         top || (side && !patch) ? VoxelState::kOccupied : VoxelState::kUnknown);
-        }
-    w.esdf->recompute(w.map);
-    DepParams p = noRefine();
-    p.min_goal_gain = 1.0;
-    p.census_close_feet = feet;
-    p.census_guard_columns = guard;
-    DepPlanner planner(p);
-    planner.setup(w.context);
-    return planner.plan(requestAt(Vec3(3, 4, 1.5)), {});
+    return planBesideAStage(
+        [](OccupancyMap& map, const VoxelIndex& v, const VoxelIndex& l) {
+          const bool patch = l.x() == 0 && std::abs(l.y() - 17) <= 2 && l.z() >= 1 && l.z() <= 6;
+          map.setState(v, stageTop(l) || (stageSide(l) && !patch) ? VoxelState::kOccupied
+                                                                  : VoxelState::kUnknown);
+        },
+        [&](DepParams& p) {
+          p.census_close_feet = feet;
+          p.census_guard_columns = guard;
+        });
   };
   const PlanningResult with_feet = plan(true, false);
   EXPECT_EQ(with_feet.status, PlanningStatus::kComplete) << with_feet.message;
@@ -536,31 +557,20 @@ TEST(DepPlanner, TheInsideOfAStageSeenFromAboveIsNotCountedAsUnseen) {
 }
 
 TEST(DepPlanner, AStageTopReadFreeWhereRaysGrazedItStillClosesTheInside) {
-  // The same stage, its sides seen whole, but its top reads free but for its rim: rays ended on
-  // it (hits), and more rays grazed over it later (misses). The flood would go down through it
-  // and take the inside for unseen space; with census_hit_caps the top caps the inside as the
-  // rim does, and the run is complete.
+  // The stage's sides are seen whole, but its top reads free but for its rim: rays ended on it
+  // (hits), and more rays grazed over it later (misses). The flood would go down through it and
+  // take the inside for unseen space; with census_hit_caps the top caps the inside as the rim
+  // does, and the run is complete.
   const auto plan = [](bool hit_caps) {
-    World w({Vec3(3, 4, 1.5)}, 100.0);
-    const VoxelIndex lo = w.map.lattice().indexOf(Vec3(8.1, 0.5, 0.1));
-    const VoxelIndex n(15, 35, 8);
-    for (int x = 0; x < n.x(); ++x)
-      for (int y = 0; y < n.y(); ++y)
-        for (int z = 0; z < n.z(); ++z) {
-          const VoxelIndex v = lo + VoxelIndex(x, y, z);
-          const bool top = z == n.z() - 1;
-          const bool side = z > 0 && (x == 0 || y == 0 || x == n.x() - 1 || y == n.y() - 1);
-          const bool patch = top && x > 0 && y > 0 && x < n.x() - 1 && y < n.y() - 1;
-          w.map.setState(v, top || side ? VoxelState::kOccupied : VoxelState::kUnknown);
-          if (patch) w.map.setState(v, VoxelState::kFree);  // hit first, then missed
-        }
-    w.esdf->recompute(w.map);
-    DepParams p = noRefine();
-    p.min_goal_gain = 1.0;
-    p.census_hit_caps = hit_caps;
-    DepPlanner planner(p);
-    planner.setup(w.context);
-    return planner.plan(requestAt(Vec3(3, 4, 1.5)), {});
+    return planBesideAStage(
+        [](OccupancyMap& map, const VoxelIndex& v, const VoxelIndex& l) {
+          const bool rim =
+              l.x() == 0 || l.y() == 0 || l.x() == kStage.x() - 1 || l.y() == kStage.y() - 1;
+          map.setState(v,
+                       stageTop(l) || stageSide(l) ? VoxelState::kOccupied : VoxelState::kUnknown);
+          if (stageTop(l) && !rim) map.setState(v, VoxelState::kFree);  // hit first, then missed
+        },
+        [&](DepParams& p) { p.census_hit_caps = hit_caps; });
   };
   const PlanningResult capped = plan(true);
   EXPECT_EQ(capped.status, PlanningStatus::kComplete) << capped.message;
