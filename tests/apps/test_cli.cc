@@ -1,41 +1,23 @@
 // Runs the `dep` executable as a user would and checks exit codes, messages and output files.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 
+#include "cli_run.h"
 #include "dep/core/files.h"
 
 namespace {
 
-struct Result {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
-
-Result run(const std::string& args) {
-  const std::string cmd = std::string(DEP_CLI_PATH) + " " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe) != nullptr) r.output += buf.data();
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using dep::cli_test::Result;
+using dep::cli_test::run;
 
 std::string data(const std::string& name) { return std::string(DEP_TEST_DATA_DIR) + "/" + name; }
 
 std::filesystem::path scratch(const std::string& name) {
-  const auto p = std::filesystem::temp_directory_path() / "dep_test_cli" / name;
-  std::filesystem::remove_all(p);
-  return p;
+  return dep::cli_test::scratch("dep_test_cli", name);
 }
 
 TEST(Cli, HelpListsEverySubcommand) {

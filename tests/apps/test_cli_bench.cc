@@ -1,42 +1,24 @@
 // Runs `dep bench` and `dep report` as a user would: the folder layout, resuming, shards, merged
 // reports, and the exit code and message for bad options.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cli_run.h"
 #include "dep/core/files.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
-
-Result run(const std::string& args) {
-  const std::string cmd = std::string(DEP_CLI_PATH) + " " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe) != nullptr) r.output += buf.data();
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using dep::cli_test::Result;
+using dep::cli_test::run;
 
 fs::path scratch(const std::string& name) {
-  const auto p = fs::temp_directory_path() / "dep_test_cli_bench" / name;
-  fs::remove_all(p);
-  return p;
+  return dep::cli_test::scratch("dep_test_cli_bench", name);
 }
 
 std::string data(const std::string& name) { return std::string(DEP_TEST_DATA_DIR) + "/" + name; }
