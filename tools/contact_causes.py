@@ -19,9 +19,19 @@ Each contact in `dynamic_collision_causes` falls in one class:
 - tracked: tracked in the 3 s before, seen at least the dodge time before, and in view within the
   dodge time before the contact: the planner knew.
 Per scenario it prints the counts; --runs adds one row per contact.
+
+A second table says where the robot was looking and how fast it flew at each contact, from the
+run's trajectory.csv (the row at or before the contact): the walker's bearing from the camera's
+axis (in front: up to 60 degrees; to the side: 60-110; behind: more than 110; the camera's half
+field of view is 51.6 degrees at the defaults), and the robot's horizontal speed (at rest: below
+0.05 m/s; slow: below 0.8 V; at speed: 0.8 V or more). Contacts of runs without a trajectory.csv
+count as "no trajectory".
 """
 import argparse
+import bisect
+import csv
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -48,6 +58,37 @@ def classify(c, dodge_s):
 
 
 CLASSES = ["never seen", "seen too late", "lost from view", "tracked out of view", "tracked"]
+VIEWS = ["in front", "to the side", "behind"]
+SPEEDS = ["at rest", "slow", "at speed"]
+
+
+def read_trajectory(run_dir):
+    """(times, rows) of run_dir/trajectory.csv, or None without one."""
+    f = Path(run_dir) / "trajectory.csv"
+    if not f.exists():
+        return None
+    rows = [{k: float(v) for k, v in r.items()} for r in csv.DictReader(open(f))]
+    return [r["time_s"] for r in rows], rows
+
+
+def robot_state(trajectory, t):
+    """The trajectory row at or before time t (the first row for an earlier t)."""
+    times, rows = trajectory
+    return rows[max(0, bisect.bisect_right(times, t + 1e-9) - 1)]
+
+
+def bearing_deg(robot, walker, yaw):
+    """Angle between the camera's axis (the robot's yaw) and the direction to the walker, 0-180."""
+    b = math.atan2(walker[1] - robot[1], walker[0] - robot[0])
+    return abs(math.degrees((b - yaw + math.pi) % (2 * math.pi) - math.pi))
+
+
+def view_class(bearing):
+    return "in front" if bearing <= 60.0 else "to the side" if bearing <= 110.0 else "behind"
+
+
+def speed_class(speed, top_speed):
+    return "at rest" if speed < 0.05 else "slow" if speed < 0.8 * top_speed else "at speed"
 
 
 def main():
@@ -65,19 +106,33 @@ def main():
     files = sorted(Path(args.dir).glob("*/*/metrics.json"))
     if not files:
         sys.exit(f"no runs under {args.dir}")
+    where = {}
     for m in files:
         scenario, seed = m.parent.parent.name, m.parent.name
         row = table.setdefault(scenario, {"runs": 0, **{k: 0 for k in CLASSES}})
+        place = where.setdefault(scenario, {k: 0 for k in VIEWS + SPEEDS + ["no trajectory"]})
         row["runs"] += 1
-        for c in json.load(open(m)).get("dynamic_collision_causes", []):
+        contacts = json.load(open(m)).get("dynamic_collision_causes", [])
+        trajectory = read_trajectory(m.parent) if contacts else None
+        for c in contacts:
             k = classify(c, dodge_s)
             row[k] += 1
+            motion = ""
+            if trajectory is None:
+                place["no trajectory"] += 1
+            else:
+                s = robot_state(trajectory, c["time_s"])
+                speed = math.hypot(s["vx_mps"], s["vy_mps"])
+                bearing = bearing_deg(c["robot_position"], c["walker_position"], s["yaw_rad"])
+                place[view_class(bearing)] += 1
+                place[speed_class(speed, args.speed)] += 1
+                motion = f"; robot at {speed:.2f} m/s, walker {bearing:.0f} deg off the camera axis"
             if args.runs:
                 seen = "-" if c.get("first_seen_s") is None else f"{c['time_s'] - c['first_seen_s']:.1f}"
                 robot = ", ".join(f"{x:.2f}" for x in c["robot_position"])
                 person = ", ".join(f"{x:.2f}" for x in c["walker_position"])
                 print(f"{scenario} {seed} t {c['time_s']:.1f} s: {k}; {c['walker_name']} at "
-                      f"({person}), robot at ({robot}); first seen {seen} s before")
+                      f"({person}), robot at ({robot}); first seen {seen} s before{motion}")
     print(f"dodge time {dodge_s:.2f} s (gap {args.gap} m at {args.speed} m/s, {args.accel} m/s^2)")
     print("| scenario | runs | " + " | ".join(CLASSES) + " | total |")
     print("|---|---|" + "---|" * (len(CLASSES) + 1))
@@ -91,6 +146,16 @@ def main():
               f" | {sum(row[k] for k in CLASSES)} |")
     print(f"| total | {runs} | " + " | ".join(str(total[k]) for k in CLASSES) +
           f" | {sum(total.values())} |")
+    cols = VIEWS + SPEEDS + ["no trajectory"]
+    print()
+    print("| scenario | " + " | ".join(cols) + " |")
+    print("|---|" + "---|" * len(cols))
+    total = {k: 0 for k in cols}
+    for scenario, place in sorted(where.items()):
+        for k in cols:
+            total[k] += place[k]
+        print(f"| {scenario} | " + " | ".join(str(place[k]) for k in cols) + " |")
+    print("| total | " + " | ".join(str(total[k]) for k in cols) + " |")
 
 
 if __name__ == "__main__":

@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """tools/contact_causes.py on fixture runs: one contact of each class, the per-scenario table,
-the per-contact rows, the dodge time against values worked out by hand, and bad input."""
+the per-contact rows, the dodge time against values worked out by hand, where the robot looked
+and how fast it flew (from a trajectory.csv), and bad input."""
 import json
+import math
 import subprocess
 import sys
 import tempfile
@@ -25,6 +27,12 @@ def write_run(root, scenario, seed, contacts):
     (d / "metrics.json").write_text(json.dumps({"dynamic_collision_causes": contacts}))
 
 
+def write_trajectory(root, scenario, seed, rows):
+    header = "time_s,x_m,y_m,z_m,yaw_rad,vx_mps,vy_mps,vz_mps\n"
+    lines = "".join(",".join(str(v) for v in r) + "\n" for r in rows)
+    (Path(root) / scenario / str(seed) / "trajectory.csv").write_text(header + lines)
+
+
 def run(*args):
     return subprocess.run([sys.executable, str(TOOL), *map(str, args)], capture_output=True,
                           text=True)
@@ -45,6 +53,66 @@ class DodgeTime(unittest.TestCase):
 
     def test_short_gap_accelerates_and_brakes(self):
         self.assertAlmostEqual(contact_causes.dodge_time(0.1, 0.3, 0.5), 2 * (0.1 / 0.5) ** 0.5)
+
+
+class Bearing(unittest.TestCase):
+    def test_wraps_across_pi(self):
+        # Yaw 3.0 rad, the walker at -3.0 rad from the robot: 0.283 rad apart, not 6.0.
+        walker = [math.cos(-3.0), math.sin(-3.0), 0.0]
+        self.assertAlmostEqual(contact_causes.bearing_deg([0, 0, 1], walker, 3.0),
+                               math.degrees(2 * math.pi - 6.0))
+
+    def test_classes(self):
+        self.assertEqual(contact_causes.view_class(60.0), "in front")
+        self.assertEqual(contact_causes.view_class(110.0), "to the side")
+        self.assertEqual(contact_causes.view_class(110.1), "behind")
+        self.assertEqual(contact_causes.speed_class(0.04, 0.3), "at rest")
+        self.assertEqual(contact_causes.speed_class(0.2, 0.3), "slow")
+        self.assertEqual(contact_causes.speed_class(0.24, 0.3), "at speed")
+
+
+class Where(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        root = self.tmp.name
+        write_run(root, "hall", 1, [
+            {**contact(10.2, 5.0, False, 6.0), "robot_position": [0, 0, 1],
+             "walker_position": [-1, 0.1, 0]},    # behind (174 deg), at 0.3 m/s
+            {**contact(20.0, 5.0, False, 6.0), "robot_position": [0, 0, 1],
+             "walker_position": [1, 0, 0]},       # to the side (90 deg, yaw pi/2), at 0.1 m/s
+            {**contact(35.0, 5.0, False, 6.0), "robot_position": [0, 0, 1],
+             "walker_position": [1, 0.5, 0]},     # in front (27 deg), at rest
+        ])
+        write_trajectory(root, "hall", 1, [
+            [0.0, 0, 0, 1, 0.0, 0.0, 0.0, 0.0],
+            [10.0, 0, 0, 1, 0.0, 0.3, 0.0, 0.0],
+            [20.0, 0, 0, 1, math.pi / 2, 0.0, 0.1, 0.0],
+            [30.0, 0, 0, 1, 0.0, 0.0, 0.0, 0.0],
+        ])
+        write_run(root, "yard", 1, [contact(100.0, None, False, None)])  # no trajectory.csv
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def test_table(self):
+        r = run(self.tmp.name)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        second = r.stdout.split("\n\n")[1]
+        header = [c.strip() for c in second.splitlines()[0].strip("|").split("|")]
+        self.assertEqual(header, ["scenario", "in front", "to the side", "behind", "at rest",
+                                  "slow", "at speed", "no trajectory"])
+        self.assertEqual(row(second, "hall"), ["1", "1", "1", "1", "1", "1", "0"])
+        self.assertEqual(row(second, "yard"), ["0", "0", "0", "0", "0", "0", "1"])
+        self.assertEqual(row(second, "total"), ["1", "1", "1", "1", "1", "1", "1"])
+
+    def test_rows(self):
+        r = run(self.tmp.name, "--runs")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("hall 1 t 10.2 s: lost from view; w at (-1.00, 0.10, 0.00), robot at "
+                      "(0.00, 0.00, 1.00); first seen 5.2 s before; robot at 0.30 m/s, walker "
+                      "174 deg off the camera axis", r.stdout)
+        self.assertIn("robot at 0.10 m/s, walker 90 deg off the camera axis", r.stdout)
+        self.assertIn("robot at 0.00 m/s, walker 27 deg off the camera axis", r.stdout)
 
 
 class Classes(unittest.TestCase):
