@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <numeric>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "dep/core/config_error.h"
+#include "legend_rows.h"
 
 namespace dep {
 namespace {
@@ -18,11 +18,8 @@ constexpr double kDefaultBandTop_m = 2.0;
 constexpr Rgb kOutlineColor{35, 35, 40};
 constexpr Rgb kFrameColor{150, 150, 150};
 
-std::string formatNumber(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
-  return buf;
-}
+using render_detail::formatNumber;
+using render_detail::swatchWidth;
 
 // Up to three significant decimals for gains, which range from below 1 to thousands.
 std::string formatGain(double g) { return formatNumber(g, g >= 100.0 ? 0 : (g >= 10.0 ? 1 : 2)); }
@@ -53,7 +50,6 @@ struct Layout {
   double max_gain = 1.0;
 };
 
-int swatchWidth(int s) { return 14 * s; }
 constexpr int kColorBarWidth = 110;  // per font scale
 
 double flownLength_m(const std::vector<TrajectorySample>& flown) {
@@ -173,22 +169,7 @@ Layout computeLayout(const OccupancyMap& map, const PlannerData& data,
     L.entries.push_back({EntryKind::kEnd, "end"});
   }
   if (o.show_last_path) L.entries.push_back({EntryKind::kLast, "last planned path"});
-  const int row_h = 11 * s;
-  int x = L.pad;
-  bool row_used = false;
-  for (LegendEntry& e : L.entries) {
-    const int w = swatchWidth(s) + 4 * s + Image::textSize(e.text, s).x() + 12 * s;
-    if (row_used && x + w > image_w - L.pad) {
-      x = L.pad;
-      y += row_h;
-    }
-    e.x = x;
-    e.y = y;
-    x += w;
-    row_used = true;
-  }
-  if (row_used) y += row_h;
-  y += L.pad;
+  y = render_detail::flowLegend(L.entries, image_w, L.pad, s, y);
   L.map.image_width_px = image_w;
   L.map.image_height_px = y;
   return L;

@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
 
 #include "dep/core/config_error.h"
+#include "legend_rows.h"
 
 namespace dep {
 namespace {
@@ -29,11 +29,8 @@ constexpr int kSliceTilePx = 16;
 constexpr double kDefaultCutAboveFloor_m = 2.0;
 constexpr double kCutSlab_m = 2e-3;  // thickness of the slab whose geometry a height map cuts
 
-std::string formatNumber(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
-  return buf;
-}
+using render_detail::formatNumber;
+using render_detail::swatchWidth;
 
 // Whole metres without decimals, anything else with one.
 std::string formatLength(double v) {
@@ -76,8 +73,6 @@ struct Layout {
   double cut_z = 0.0;
   double slice_z = 0.0;
 };
-
-int swatchWidth(int s) { return 14 * s; }
 
 Layout computeLayout(const Scenario& sc, const WorldRenderOptions& o) {
   o.validate();
@@ -162,22 +157,7 @@ Layout computeLayout(const Scenario& sc, const WorldRenderOptions& o) {
       ++i;
     }
   }
-  const int row_h = 11 * s;
-  int x = L.pad;
-  bool row_used = false;
-  for (LegendEntry& e : L.entries) {
-    const int w = swatchWidth(s) + 4 * s + Image::textSize(e.text, s).x() + 12 * s;
-    if (row_used && x + w > image_w - L.pad) {
-      x = L.pad;
-      y += row_h;
-    }
-    e.x = x;
-    e.y = y;
-    x += w;
-    row_used = true;
-  }
-  if (row_used) y += row_h;
-  y += L.pad;
+  y = render_detail::flowLegend(L.entries, image_w, L.pad, s, y);
   L.map.image_width_px = image_w;
   L.map.image_height_px = y;
   return L;
