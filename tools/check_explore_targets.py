@@ -5,6 +5,10 @@ Usage: tools/check_explore_targets.py DIR   (DIR/<scenario>/<seed>/metrics.json,
 Targets: coverage_final >= 0.95; status complete within 60 s of simulated time after coverage
 last grew by 1% (the first time it reached final - 0.01); zero collisions; plan time median < 30
 ms and p95 < 100 ms, replan median < 5 ms (reported for every scenario, required on office).
+Plan and replan times come from metrics.json, or, where it has none (a --deterministic run charges
+fixed compute times), from the measured ones in timing.json; the wall time from wall.json
+(scripts/explore-targets.sh), else timing.json. Runs from `dep bench` work once linked as
+DIR/<scenario>/<seed>.
 Exit status 1 if any run misses a target.
 """
 import csv
@@ -22,6 +26,29 @@ def last_growth_time(coverage_csv):
     for r in rows:
         if float(r["coverage"]) >= final - 0.01:
             return float(r["time_s"])
+    return None
+
+
+def call_times(run, key):
+    """The run's {median, p95, ...} for key (plan_time_ms, replan_time_ms), or None."""
+    m = run.get(key) or {}
+    if m.get("median") is not None:
+        return m
+    timing = run["_dir"] / "timing.json"
+    if timing.exists():
+        m = json.load(open(timing)).get(key) or {}
+        if m.get("median") is not None:
+            return m
+    return None
+
+
+def wall_time(run):
+    w = run["_dir"] / "wall.json"
+    if w.exists():
+        return json.load(open(w))["wall_s"]
+    timing = run["_dir"] / "timing.json"
+    if timing.exists():
+        return json.load(open(timing)).get("wall_time_s")
     return None
 
 
@@ -51,14 +78,11 @@ def main(root):
                 late.append(float("inf"))
         st = sum(r["collisions"]["static"] for r in runs)
         dy = sum(r["collisions"]["dynamic"] for r in runs)
-        pm = [r["plan_time_ms"]["median"] for r in runs if r.get("plan_time_ms") and r["plan_time_ms"]["median"] is not None]
-        pp = [r["plan_time_ms"]["p95"] for r in runs if r.get("plan_time_ms") and r["plan_time_ms"]["p95"] is not None]
-        rm = [r["replan_time_ms"]["median"] for r in runs if r.get("replan_time_ms") and r["replan_time_ms"]["median"] is not None]
-        walls = []
-        for r in runs:
-            w = r["_dir"] / "wall.json"
-            if w.exists():
-                walls.append(json.load(open(w))["wall_s"])
+        plans = [p for p in (call_times(r, "plan_time_ms") for r in runs) if p]
+        pm = [p["median"] for p in plans]
+        pp = [p["p95"] for p in plans if p.get("p95") is not None]
+        rm = [p["median"] for p in (call_times(r, "replan_time_ms") for r in runs) if p]
+        walls = [w for w in (wall_time(r) for r in runs) if w is not None]
         bad = [str(r["_dir"].name) for r, c, k, l in zip(runs, cov, complete, late)
                if c < 0.95 or not k or l > 60.0]
         if bad or st or dy:
