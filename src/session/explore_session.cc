@@ -469,8 +469,11 @@ ExploreResult runExploration(const Scenario& scenario, const PlannerRegistry& re
     PlanningResult r = planner->plan(request, stop);
     const double cpu_s = threadCpuTime_s() - cpu0;
     const double charged_s = charger.charge(cpu_s);
-    ex.plan_calls.push_back({sim.now_s(), replan, toString(r.status), cpu_s, charged_s, r.stats});
-    ++(replan ? ex.replans : ex.iterations);
+    // A replan answered with a full iteration is counted, and timed, as a plan.
+    const bool answered_as_replan = replan && !r.full_iteration;
+    ex.plan_calls.push_back(
+        {sim.now_s(), answered_as_replan, toString(r.status), cpu_s, charged_s, r.stats});
+    ++(answered_as_replan ? ex.replans : ex.iterations);
     for (const auto& [name, value] : r.stats) ex.planner_stats[name].push_back(value);
     if (r.status == PlanningStatus::kComplete) {
       options.log.info("planner: exploration complete (" + r.message + ")");

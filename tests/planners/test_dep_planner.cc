@@ -985,11 +985,12 @@ TEST(DepPlanner, ReplansLongAfterTheLastIterationGrowTheRoadmap) {
     w.esdf->recompute(w.map);
     PlanningRequest soon = requestAt(Vec3(3, 4, 1.2), 0.0, 10.0);
     soon.replan = true;
-    (void)planner.plan(soon, {});
+    EXPECT_FALSE(planner.plan(soon, {}).full_iteration) << every;
     EXPECT_EQ(planner.roadmap().nodeCount(), nodes) << every;
     PlanningRequest late = requestAt(Vec3(3, 4, 1.2), 0.0, 40.0);
     late.replan = true;
-    (void)planner.plan(late, {});
+    // The session counts (and times) a replan answered with a full iteration as a plan.
+    EXPECT_EQ(planner.plan(late, {}).full_iteration, every > 0.0) << every;
     if (every > 0.0) {
       EXPECT_GT(planner.roadmap().nodeCount(), nodes);
     } else {

@@ -102,6 +102,10 @@ struct PlanningResult {
   /// Optional per-iteration figures (name, value) the session aggregates into metrics, e.g. DEP's
   /// optimisation ratios "opt_time_ratio".
   std::vector<std::pair<std::string, double>> stats;
+  /// Set by a planner that answered a replan request with a full iteration (DEP after
+  /// explore_every_s of replans alone). The session then counts the call, and its time, as a plan
+  /// rather than a replan, so replan times stay those of the fast answers.
+  bool full_iteration = false;
 };
 
 /// Capabilities, for reports and for the session to decide what to compute.

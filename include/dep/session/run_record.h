@@ -43,11 +43,11 @@ struct SampleSummary {
 
 /// One planning call of an exploration run.
 struct PlanCallRecord {
-  double time_s = 0.0;     ///< simulated time of the call [s]
-  bool replan = false;     ///< PlanningRequest::replan
-  std::string status;      ///< toString(PlanningStatus)
-  double cpu_s = 0.0;      ///< measured thread CPU time of plan() [s] (machine-dependent)
-  double charged_s = 0.0;  ///< simulated time charged for it [s]
+  double time_s = 0.0;  ///< simulated time of the call [s]
+  bool replan = false;  ///< a replan request answered as one (not PlanningResult::full_iteration)
+  std::string status;   ///< toString(PlanningStatus)
+  double cpu_s = 0.0;   ///< measured thread CPU time of plan() [s] (machine-dependent)
+  double charged_s = 0.0;                             ///< simulated time charged for it [s]
   std::vector<std::pair<std::string, double>> stats;  ///< PlanningResult::stats of the call
 };
 
@@ -78,8 +78,8 @@ struct ExploreRecord {
   bool seed_independent = false;
   /// Simulated time at which the planner declared completion, if it did.
   std::optional<double> exploration_time_s;
-  int iterations = 0;  ///< replan=false plan() calls
-  int replans = 0;     ///< replan=true plan() calls
+  int iterations = 0;  ///< plan() calls that ran a full iteration (replan=false, or full_iteration)
+  int replans = 0;     ///< replan=true plan() calls answered as replans
   /// Frames on which the map (grown in flight) blocked the trajectory being flown, so the
   /// session asked for a replan (see the static re-check in explore_session.cc).
   int blocked_trajectories = 0;

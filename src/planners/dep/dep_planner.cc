@@ -1061,10 +1061,13 @@ PlanningResult DepPlanner::plan(const PlanningRequest& request, const Terminatio
   if (request.replan && !explore_due) return replan(request);
   last_explore_s_ = request.time_s;
   PlanningResult r = explore(request, stop);
+  r.full_iteration = request.replan;
   if (request.replan && r.status != PlanningStatus::kTrajectory &&
       r.status != PlanningStatus::kNoSafePath) {
     stats_ = {};
-    return replan(request);  // a replan request cannot end the run
+    PlanningResult fallback = replan(request);  // a replan request cannot end the run
+    fallback.full_iteration = true;
+    return fallback;
   }
   // Every iteration's view of what is left, for timing.json's per-call record.
   r.stats.emplace_back("max_gain", stats_.max_gain);
