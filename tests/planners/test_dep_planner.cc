@@ -496,6 +496,17 @@ TEST(DepPlanner, TheClosedCensusEndsARunOnlyWhereWhatItSealedOffIsDark) {
   EXPECT_EQ(seen.status, PlanningStatus::kTrajectory) << seen.message;
 }
 
+// DEP on World `w`, `set` applied to noRefine() with min_goal_gain 1 (every node a goal), planning
+// once from (3, 4, 1.5).
+PlanningResult planInTheHall(const World& w, const std::function<void(DepParams&)>& set) {
+  DepParams p = noRefine();
+  p.min_goal_gain = 1.0;
+  set(p);
+  DepPlanner planner(p);
+  planner.setup(w.context);
+  return planner.plan(requestAt(Vec3(3, 4, 1.5)), {});
+}
+
 const VoxelIndex kStage(15, 35, 8);
 
 // The hall of World with a stage (x 8-11 m, 1.6 m high: 15 x 35 x 8 voxels from
@@ -513,12 +524,7 @@ PlanningResult planBesideAStage(
         mark(w.map, lo + local, local);
       }
   w.esdf->recompute(w.map);
-  DepParams p = noRefine();
-  p.min_goal_gain = 1.0;
-  set(p);
-  DepPlanner planner(p);
-  planner.setup(w.context);
-  return planner.plan(requestAt(Vec3(3, 4, 1.5)), {});
+  return planInTheHall(w, set);
 }
 
 // The stage's top layer, and its sides (all but the bottom layer).
@@ -602,12 +608,7 @@ TEST(DepPlanner, SmallGoalsAreTakenWhileTheCensusSaysMuchIsUnseen) {
     EXPECT_GT(census.knownFraction(), 0.82);
     EXPECT_LT(census.knownFraction(), 0.95);
     EXPECT_GE(census.openKnownFraction(), census.knownFraction() - 0.01);
-    DepParams p = noRefine();
-    p.min_goal_gain = 1.0;
-    set(p);
-    DepPlanner planner(p);
-    planner.setup(w.context);
-    return planner.plan(requestAt(Vec3(3, 4, 1.5)), {});
+    return planInTheHall(w, set);
   };
   const auto stat = [](const PlanningResult& r, const std::string& name) {
     for (const auto& [key, value] : r.stats)

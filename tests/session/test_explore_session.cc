@@ -78,6 +78,7 @@ class GoalPlanner final : public ExplorationPlanner {
     if (request.replan) {
       if (skip_on_replan && next_ < goals_.size()) ++next_;
       r.status = replan_answer_;
+      r.full_iteration = replans_as_iterations;
       return r;
     }
     while (next_ < goals_.size() &&
@@ -120,6 +121,7 @@ class GoalPlanner final : public ExplorationPlanner {
     return p;
   }
   bool skip_on_replan = false;
+  bool replans_as_iterations = false;  // answers replans with PlanningResult::full_iteration
   double complete_after_s = std::numeric_limits<double>::infinity();
 
  private:
@@ -178,6 +180,7 @@ struct Fixture {
   bool dynamic = true;
   PlanningStatus replan_answer = PlanningStatus::kNoSafePath;
   bool skip_on_replan = false;
+  bool replans_as_iterations = false;
   double complete_after_s = std::numeric_limits<double>::infinity();
   std::shared_ptr<CallLog> log = std::make_shared<CallLog>();
   PlannerRegistry registry;
@@ -187,6 +190,7 @@ struct Fixture {
       params.requireAllUsed("goals");
       auto p = std::make_unique<GoalPlanner>(goals, dynamic, replan_answer, log);
       p->skip_on_replan = skip_on_replan;
+      p->replans_as_iterations = replans_as_iterations;
       p->complete_after_s = complete_after_s;
       return p;
     });
@@ -531,6 +535,23 @@ TEST(ExploreSession, AWalkerCrossingThePathTriggersReplans) {
   EXPECT_EQ(g.log->replans(), s.record.explore->blocked_trajectories);
   EXPECT_EQ(s.record.explore->replans, g.log->replans());
   EXPECT_TRUE(s.record.explore->replan_latency_s.empty());
+}
+
+TEST(ExploreSession, AReplanAnsweredWithAFullIterationCountsAsAnIteration) {
+  // The crossing walker's run again, the planner answering every replan request with a full
+  // iteration (as DEP does after explore_every_s): the session counts and times those calls as
+  // iterations, so replan times stay those of the fast answers.
+  Fixture f;
+  f.goals = {{2, 0, 1}, {-2, 0, 1}, {2, 0, 1}, {-2, 0, 1}};
+  f.replans_as_iterations = true;
+  const ExploreResult r =
+      runExploration(room(kCrossingWalker), f.registry, options("goals", 120.0));
+  ASSERT_GT(f.log->replans(), 0);
+  const ExploreRecord& e = *r.record.explore;
+  EXPECT_EQ(e.replans, 0);
+  EXPECT_EQ(e.iterations, static_cast<int>(f.log->calls.size()));
+  EXPECT_EQ(e.plan_calls.size(), f.log->calls.size());
+  for (const PlanCallRecord& c : e.plan_calls) EXPECT_FALSE(c.replan) << c.time_s;
 }
 
 TEST(ExploreSession, AWallSeenInFlightStopsTheTrajectoryThroughIt) {

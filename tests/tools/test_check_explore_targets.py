@@ -9,6 +9,8 @@ import tempfile
 import unittest
 from pathlib import Path
 
+from markdown_rows import row  # beside this test
+
 TOOL = (Path(sys.argv.pop(1)) if len(sys.argv) > 1
         else Path(__file__).parents[2] / "tools/check_explore_targets.py")
 
@@ -34,14 +36,6 @@ def write_run(root, scenario, seed, coverage, end_s, status="complete", static=0
 
 def run(root):
     return subprocess.run([sys.executable, str(TOOL), str(root)], capture_output=True, text=True)
-
-
-def row(out, scenario):
-    for line in out.splitlines():
-        cells = [c.strip() for c in line.strip("|").split("|")]
-        if cells[0] == scenario:
-            return cells[1:]
-    raise AssertionError(f"no row {scenario} in:\n{out}")
 
 
 class Targets(unittest.TestCase):

@@ -13,6 +13,7 @@ from pathlib import Path
 TOOL = Path(sys.argv.pop(1)) if len(sys.argv) > 1 else Path(__file__).parents[2] / "tools/contact_causes.py"
 sys.path.insert(0, str(TOOL.parent))
 import contact_causes  # noqa: E402
+from markdown_rows import row  # noqa: E402  (beside this test)
 
 
 def contact(t, first_seen, tracked, in_view):
@@ -36,14 +37,6 @@ def write_trajectory(root, scenario, seed, rows):
 def run(*args):
     return subprocess.run([sys.executable, str(TOOL), *map(str, args)], capture_output=True,
                           text=True)
-
-
-def row(out, scenario):
-    for line in out.splitlines():
-        cells = [c.strip() for c in line.strip("|").split("|")]
-        if cells[0] == scenario:
-            return cells[1:]
-    raise AssertionError(f"no row {scenario} in:\n{out}")
 
 
 class DodgeTime(unittest.TestCase):
