@@ -155,6 +155,18 @@ constexpr double kGhostWindow_s = 3.0;
 constexpr double kGhostMinWalk_m = 0.6;
 // Spacing of the points at which a ghost's interval is tested for being seen clear [m].
 constexpr double kGhostSample_m = 0.2;
+// A ghost's lane is probed (for walls when it is laid, for being seen clear after) this far
+// below the top of the body, at chest height, and never below the box's centre. The box starts
+// at the map's bottom, so for a person on a raised floor (the auditorium's walkway, a ramp's top)
+// the centre lies in that floor, and a lane probed there ended where it began.
+constexpr double kGhostProbeBelowTop_m = 0.5;
+
+// The point `s` along a ghost's lane, at the height its lane is probed.
+Vec3 ghostProbe(const TrackedObstacle& b, double s) {
+  Vec3 p = b.position_m + s * b.ghost->direction;
+  p.z() += std::max(0.0, b.half_extent_m.z() - kGhostProbeBelowTop_m);
+  return p;
+}
 
 // True if a pixel's return `d` shows that the camera saw past camera-frame point pc by `margin`
 // [m]: a return that much deeper, or none within range and pc that far inside it. NaN and
@@ -462,10 +474,12 @@ void DynamicObstacleTracker::spawnGhost(const Track& t, double now, const Occupa
   const double s_first = (t.first_center_m - o.position_m).dot(u);
   // How far the lane runs free from the last estimate, up to `limit`, in direction sign * u.
   const double step = 0.5 * map.resolution();
+  Vec3 probe = o.position_m;
+  probe.z() += std::max(0.0, o.half_extent_m.z() - kGhostProbeBelowTop_m);
   const auto reach = [&](double limit, double sign) {
     double s = 0.0;
     while (s + step <= limit) {
-      const VoxelIndex v = map.lattice().indexOf(o.position_m + sign * (s + step) * u);
+      const VoxelIndex v = map.lattice().indexOf(probe + sign * (s + step) * u);
       if (!map.contains(v) || map.state(v) == VoxelState::kOccupied) break;
       s += step;
     }
@@ -486,6 +500,7 @@ void DynamicObstacleTracker::spawnGhost(const Track& t, double now, const Occupa
   // The interval is the last estimate at its stamp; updateGhosts grows it.
   g.pieces.push_back({next_id_++, 0.0, 0.0});
   g.expiry_s = now + params_.ghost_timeout_s;
+  g.last_observed_s = o.stamp_s;
   ghost_lanes_.push_back(std::move(g));
   ++ghost_count_;
 }
@@ -526,8 +541,11 @@ void DynamicObstacleTracker::updateGhosts(const DepthImage& image, const CameraM
       }
     }
     // Found again: a confirmed track observed now stands on the lane where the person may be.
+    // Only a track first seen after the lost one's last observation can be that person: one seen
+    // alongside it is someone else crossing the lane, and the person is still out of view.
     for (const Track& t : tracks_) {
       if (!t.obs.confirmed || !t.observed_now) continue;
+      if (t.obs.first_seen_s <= g.last_observed_s) continue;
       for (const Ghost::Piece& q : grown) {
         if (xySegmentDistance(t.obs.position_m, b.position_m + q.lo_m * lane.direction,
                               b.position_m + q.hi_m * lane.direction) <= params_.gate_m)
@@ -549,7 +567,7 @@ void DynamicObstacleTracker::updateGhosts(const DepthImage& image, const CameraM
       for (int k = 0; k <= n; ++k) {
         bool open = false;  // a possible place (not seen clear)
         if (k < n) {
-          const Vec3 p = b.position_m + (q.lo_m + k * ds) * lane.direction;
+          const Vec3 p = ghostProbe(b, q.lo_m + k * ds);
           open = !(clearAt(p) && clearAt(p + body * side) && clearAt(p - body * side));
         }
         if (open && run_start < 0) run_start = k;

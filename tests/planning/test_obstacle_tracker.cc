@@ -29,19 +29,19 @@ void addBox(TriangleMesh* m, const Aabb& b) {
   m->append(makeBoxMesh(b.size()), at);
 }
 
-// A closed room [x0, x1] x [y0, y1] x [0, 3] (floor, ceiling, four walls 0.2 m thick).
-Scenario room(double x0, double x1, double y0, double y1) {
+// A closed room [x0, x1] x [y0, y1] x [0, h] (floor, ceiling, four walls 0.2 m thick).
+Scenario room(double x0, double x1, double y0, double y1, double h = 3.0) {
   Scenario s;
   s.name = "tracker-room";
   s.source = "builtin:tracker-room";
-  s.bounds = Aabb(Vec3(x0, y0, 0.0), Vec3(x1, y1, 3.0));
+  s.bounds = Aabb(Vec3(x0, y0, 0.0), Vec3(x1, y1, h));
   TriangleMesh& m = s.world.static_mesh;
   addBox(&m, Aabb(Vec3(x0 - 0.2, y0 - 0.2, -0.2), Vec3(x1 + 0.2, y1 + 0.2, 0.0)));
-  addBox(&m, Aabb(Vec3(x0 - 0.2, y0 - 0.2, 3.0), Vec3(x1 + 0.2, y1 + 0.2, 3.2)));
-  addBox(&m, Aabb(Vec3(x0 - 0.2, y0, 0.0), Vec3(x0, y1, 3.0)));
-  addBox(&m, Aabb(Vec3(x1, y0, 0.0), Vec3(x1 + 0.2, y1, 3.0)));
-  addBox(&m, Aabb(Vec3(x0, y0 - 0.2, 0.0), Vec3(x1, y0, 3.0)));
-  addBox(&m, Aabb(Vec3(x0, y1, 0.0), Vec3(x1, y1 + 0.2, 3.0)));
+  addBox(&m, Aabb(Vec3(x0 - 0.2, y0 - 0.2, h), Vec3(x1 + 0.2, y1 + 0.2, h + 0.2)));
+  addBox(&m, Aabb(Vec3(x0 - 0.2, y0, 0.0), Vec3(x0, y1, h)));
+  addBox(&m, Aabb(Vec3(x1, y0, 0.0), Vec3(x1 + 0.2, y1, h)));
+  addBox(&m, Aabb(Vec3(x0, y0 - 0.2, 0.0), Vec3(x1, y0, h)));
+  addBox(&m, Aabb(Vec3(x0, y1, 0.0), Vec3(x1, y1 + 0.2, h)));
   return s;
 }
 
@@ -631,6 +631,42 @@ TEST(ObstacleTracker, AGhostIsCutWhereTheCameraSeesItsLaneClear) {
   EXPECT_GT(probed, 0);
 }
 
+TEST(ObstacleTracker, SomeoneElseOnTheLaneDoesNotEndAGhost) {
+  // A walks +y along x = 3.5 at 0.8 m/s from y = 2 at t = 2 s, leaves the view at y ~ 7.2
+  // (t ~ 8.5 s) and stands at y = 10, out of view; its track coasts out and leaves a ghost. B,
+  // tracked since t ~ 2 s, follows on the same lane at 0.45 m/s to y = 6.6 (t ~ 12.3 s), within
+  // the tracker's gate of the ghost's piece beyond the view, and walks back. B was tracked while
+  // A was, so B is not A found again: A must stay covered by its ghost.
+  Scenario s = room(-1.0, 8.0, -3.0, 11.0);
+  s.start = poseAt(1.0, 4.0, 1.0);
+  const auto a_at = [](double t) { return std::min(10.0, 2.0 + 0.8 * std::max(0.0, t - 2.0)); };
+  const auto b_at = [](double t) {
+    const double turn_s = 1.0 + (6.6 - 1.5) / 0.45;
+    return t < turn_s ? 1.5 + 0.45 * std::max(0.0, t - 1.0) : 6.6 - 0.45 * (t - turn_s);
+  };
+  const auto frames = runScripted(s, 16.0, [&](double t) -> std::vector<Aabb> {
+    std::vector<Aabb> boxes;
+    if (t >= 2.0) boxes.push_back(personAt(3.5, a_at(t)));
+    if (t >= 1.0) boxes.push_back(personAt(3.5, b_at(t)));
+    return boxes;
+  });
+  const DynamicObstacleTracker predictor;
+  int out_of_view = 0, near_b = 0;
+  for (const ScriptedFrame& f : frames) {
+    if (f.t < 11.0) continue;  // A's track has coasted out by then
+    ++out_of_view;
+    const Aabb a = personAt(3.5, a_at(f.t));
+    bool covered = false;
+    for (const auto* list : {&f.confirmed, &f.ghosts}) {
+      for (const TrackedObstacle& o : *list) covered = covered || mayOverlap(predictor, o, a, f.t);
+    }
+    EXPECT_TRUE(covered) << "t = " << f.t << ": A at y = " << a_at(f.t) << " not covered";
+    near_b += b_at(f.t) > 6.2 ? 1 : 0;
+  }
+  EXPECT_GT(out_of_view, 40);
+  EXPECT_GT(near_b, 10);
+}
+
 TEST(ObstacleTracker, AWalkerWhoLeftTheViewStaysCoveredByItsGhostUntilSeenAgain) {
   // Walks to and fro along x = 3 between y = -2 and 9 at 0.8 m/s; the camera at (1, 4) sees
   // y ~ 1.5-6.5 of the lane. The walker leaves the view at t ~ 10.6 s, turns at y = 9 and comes
@@ -671,6 +707,51 @@ TEST(ObstacleTracker, AWalkerWhoLeftTheViewStaysCoveredByItsGhostUntilSeenAgain)
   // Seen again for a while: tracked, and the ghost is gone.
   EXPECT_EQ(frames.back().confirmed.size(), 1u);
   EXPECT_TRUE(frames.back().ghosts.empty());
+}
+
+TEST(ObstacleTracker, AWalkerOnARaisedWalkwayLeavesAGhostAlongTheWalkway) {
+  // The auditorium's back walkway: a solid platform 1.65 m high under a 4 m ceiling, mapped at
+  // 0.2 m. A walker goes to and fro along it (x = 3, y -2 to 9, 0.8 m/s) and leaves the view of
+  // the camera at (0.5, 4, 2.6) at t ~ 10.6 s. The track's box starts at the map's bottom, so its
+  // centre (z ~ 1.7) lies in the platform's top voxels. A lane laid at that height ended where
+  // the track was lost and held a ghost that could not follow the walker.
+  Scenario s = room(-1.0, 8.0, -3.0, 11.0, 4.0);
+  s.map_resolution_m = 0.2;
+  addBox(&s.world.static_mesh, Aabb(Vec3(2.0, -3.0, 0.0), Vec3(4.0, 11.0, 1.65)));
+  s.start = poseAt(0.5, 4.0, 2.6);
+  WalkerSpec w = walker({Vec3(3.0, -2.0, 1.65), Vec3(3.0, 9.0, 1.65)});
+  w.mode = WalkerPathMode::kBackAndForth;
+  s.world.walkers.push_back(w);
+  const ObstacleTrackerParams params;
+  const DynamicObstacleTracker predictor(params);
+  const auto frames = run(s, 24.0, params);
+  bool confirmed_once = false;
+  int unseen = 0, unseen_covered = 0, ghost_frames = 0;
+  double longest_lane_m = 0.0;
+  for (const FrameRecord& r : frames) {
+    for (const TrackedObstacle& o : r.ghosts) {
+      ++ghost_frames;
+      longest_lane_m = std::max(longest_lane_m, o.ghost->max_m - o.ghost->min_m);
+      EXPECT_LE(std::abs(ghostSpanAt(o, r.t).first.x() - 3.0), 0.3) << "t = " << r.t;
+      EXPECT_LE(std::abs(ghostSpanAt(o, r.t).second.x() - 3.0), 0.3) << "t = " << r.t;
+    }
+    confirmed_once = confirmed_once || !r.confirmed.empty();
+    if (!confirmed_once || r.walker_in_view[0]) continue;
+    ++unseen;
+    bool covered = false;
+    for (const auto* list : {&r.confirmed, &r.ghosts}) {
+      for (const TrackedObstacle& o : *list) {
+        covered = covered || mayOverlap(predictor, o, r.walker_box[0], r.t);
+      }
+    }
+    EXPECT_TRUE(covered) << "t = " << r.t << ": walker at y = " << r.walker_box[0].center().y()
+                         << " not covered";
+    unseen_covered += covered ? 1 : 0;
+  }
+  EXPECT_GE(ghost_frames, 30);
+  EXPECT_GE(longest_lane_m, 6.0);  // the walkway runs 14 m; the lane ends 3 m past the walk seen
+  EXPECT_GE(unseen, 50);
+  EXPECT_EQ(unseen_covered, unseen);
 }
 
 TEST(ObstacleTracker, AnObjectThatAppearsAndNeverMovesEntersTheMap) {

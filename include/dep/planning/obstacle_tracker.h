@@ -158,13 +158,13 @@ struct ObstacleTrackerParams {
   double ghost_speed_factor = 1.5;
   double ghost_min_spread_mps = 0.5;
   /// The lane reaches this far beyond where the track was seen to walk, both ways, unless a
-  /// wall (an occupied voxel at the track's centre height) or the map's bounds end it first [m],
-  /// default 3.
+  /// wall (an occupied voxel at the body's chest height, 0.5 m below its top) or the map's bounds
+  /// end it first [m], default 3.
   double ghost_extend_m = 3.0;
   /// Added to the box's half extents sideways: the lane's direction is an estimate [m],
   /// default 0.15.
   double ghost_lateral_m = 0.15;
-  /// A point of the lane (at the track's centre height, and half a body to either side) is seen
+  /// A point of the lane (at the body's chest height, and half a body to either side) is seen
   /// clear when the frame's return there is this much deeper, or there is none within range [m],
   /// default 0.3.
   double ghost_clear_margin_m = 0.3;
@@ -343,7 +343,8 @@ class DynamicObstacleTracker final : public ObstaclePredictor {
   // A ghost for confirmed track `t`, dropped unobserved at `now` (none if no lane direction).
   void spawnGhost(const Track& t, double now, const OccupancyMap& map);
   // Grows the ghosts to `now`, cuts out what this frame sees clear, drops the expired ones and
-  // those a confirmed track observed now stands on.
+  // those a confirmed track first seen after the ghost's last observation, and observed now,
+  // stands on.
   void updateGhosts(const DepthImage& image, const CameraModel& camera, const Isometry3& T_cw,
                     double now);
 
@@ -359,6 +360,7 @@ class DynamicObstacleTracker final : public ObstaclePredictor {
     TrackedObstacle base;       // lane, anchor, box and stamp (its own interval is unused)
     std::vector<Piece> pieces;  // sorted, disjoint
     double expiry_s = 0.0;
+    double last_observed_s = 0.0;  // the lost track's last observation
   };
   std::vector<TrackedObstacle> confirmed_;  // confirmed tracks and ghost pieces, in id order
   std::vector<Ghost> ghost_lanes_;
