@@ -1067,6 +1067,52 @@ TEST(DepPlanner, EvadeStepsOutOfAFastWalkersLane) {
     EXPECT_TRUE(w.collision->isFree(prof.sample(t).position_m)) << "t = " << t;
 }
 
+TEST(DepPlanner, WhenGhostsHoldItTheRobotTurnsToLookAtTheNearest) {
+  // Four ghosts, people lost from view who may be anywhere on their lanes (x = 5.15 and 6.9
+  // across the hall, y = 3.1 and 4.9 along it), hem in a robot at (6, 4) facing +x, within the
+  // threat margin: every path is threatened from its start, and every hop comes closer to a
+  // lane than hovering. The robot then turns in place to face the nearest ghost (behind it,
+  // 0.85 m away), so the camera can see that lane; off, or already facing it, it hovers.
+  const Vec3 start(6, 4, 1.2);
+  World w({start}, 5.0);
+  DepParams params = noRefine();
+  params.evade.look_range_m = 6.0;
+  DepPlanner planner(params);
+  planner.setup(w.context);
+  ASSERT_EQ(planner.plan(requestAt(start), {}).status, PlanningStatus::kTrajectory);
+  // As tall as the hall, so no way leads over them: two across the hall (along y), two along it.
+  const auto ghostAt = [](int id, double x, double y = 4.0, const Vec3& along = Vec3::UnitY()) {
+    TrackedObstacle o = walkerTrack(id, Vec3(x, y, 1.5), Vec3::Zero());
+    o.half_extent_m = Vec3(0.4, 0.4, 1.5);
+    GhostLane lane;
+    lane.direction = along;
+    lane.min_m = lane.lo_m = -5.0;
+    lane.max_m = lane.hi_m = 5.0;
+    o.ghost = lane;
+    return o;
+  };
+  const std::vector<TrackedObstacle> ring = {ghostAt(1, 5.15), ghostAt(2, 6.9),
+                                             ghostAt(3, 6.0, 3.1, Vec3::UnitX()),
+                                             ghostAt(4, 6.0, 4.9, Vec3::UnitX())};
+  w.obstacles.list = ring;
+  const PlanningResult look = planner.plan(requestAt(start, 0.0, 1.0), {});
+  ASSERT_EQ(look.status, PlanningStatus::kTrajectory) << look.message;
+  ASSERT_EQ(look.trajectory.waypoints.size(), 2u) << look.message;
+  EXPECT_LE((look.trajectory.waypoints.back().position_m - start).norm(), 1e-9);
+  EXPECT_NEAR(std::abs(wrapAngle(look.trajectory.waypoints.back().yaw_rad)), std::numbers::pi,
+              1e-6);
+  // Facing the nearer ghost already: nothing to turn to.
+  const PlanningResult facing = planner.plan(requestAt(start, std::numbers::pi, 2.0), {});
+  EXPECT_EQ(facing.status, PlanningStatus::kNoSafePath) << facing.message;
+  params.evade.look_range_m = 0.0;
+  DepPlanner off(params);
+  off.setup(w.context);
+  w.obstacles.list.clear();
+  ASSERT_EQ(off.plan(requestAt(start), {}).status, PlanningStatus::kTrajectory);
+  w.obstacles.list = ring;
+  EXPECT_EQ(off.plan(requestAt(start, 0.0, 1.0), {}).status, PlanningStatus::kNoSafePath);
+}
+
 TEST(DepPlanner, LowYieldGoalsAreZeroedWithTheirNeighbourhood) {
   // The map never changes, so a trajectory flown to its goal reveals nothing of the gain it was
   // chosen for: the goal and every node within low_yield_radius_m of it are zeroed. A call from

@@ -89,6 +89,7 @@ void visit(DepParams& p, const FieldVisitor& v) {
   v.real("evade.vertical_gap_m", p.evade.vertical_gap_m);
   v.real("evade.speed_spread", p.evade.speed_spread);
   v.real("evade.top_speed_mps", p.evade.top_speed_mps);
+  v.real("evade.look_range_m", p.evade.look_range_m);
   v.flag("people.enabled", p.people.enabled);
   v.real("people.height_m", p.people.height_m);
   v.real("people.clearance_m", p.people.clearance_m);
@@ -209,6 +210,7 @@ void EvadeParams::validate(const std::string& prefix) const {
   requireInRange(vertical_gap_m, 0.0, 10.0, prefix + ".vertical_gap_m");
   requireInRange(speed_spread, 0.0, 1.0, prefix + ".speed_spread");
   requireInRange(top_speed_mps, 0.0, 10.0, prefix + ".top_speed_mps");
+  requireInRange(look_range_m, 0.0, 100.0, prefix + ".look_range_m");
 }
 
 DepParams DepParams::fromParams(const ParamSet& params) {

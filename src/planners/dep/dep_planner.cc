@@ -1295,6 +1295,7 @@ PlanningResult DepPlanner::explore(const PlanningRequest& request,
     // Moving obstacles never end an exploration: if the goals are only cut off by them, wait.
     const ShortestPathTree unblocked = search(request, true, false);
     if (unblocked.size() != 0 && reachableMaxGain(unblocked) >= params_.min_goal_gain) {
+      if (std::optional<PlanningResult> look = lookAtUnseen(request)) return *look;
       r.status = PlanningStatus::kNoSafePath;
       r.message = "the goals are cut off by moving obstacles";
       return r;
@@ -1639,7 +1640,10 @@ PlanningResult DepPlanner::evade(const PlanningRequest& request, const ShortestP
                 hover.penalty, hover.clearance, best_score.penalty, best_score.clearance,
                 best ? "fly" : "hover", to.x(), to.y(), to.z(), best ? best->waypoints.size() : 0);
   context_.log.debug(line);
-  if (!best || !better(best_score, hover, 0.1)) return r;
+  if (!best || !better(best_score, hover, 0.1)) {
+    if (std::optional<PlanningResult> look = lookAtUnseen(request)) return *look;
+    return r;
+  }
   PlanningRequest no_refine = request;
   no_refine.replan = true;
   PlanningResult out = finish(no_refine, std::move(*best), false);
@@ -1648,6 +1652,60 @@ PlanningResult DepPlanner::evade(const PlanningRequest& request, const ShortestP
   out.stats.emplace_back("evade_penalty", best_score.penalty);
   out.stats.emplace_back("evade_clearance_ms", best_score.clearance);
   return out;
+}
+
+std::optional<PlanningResult> DepPlanner::lookAtUnseen(const PlanningRequest& request) const {
+  // Hovering is the answer, and what holds the robot is often a ghost: a person lost from view
+  // who may be anywhere on an interval of their lane. Facing it lets the camera cut the interval
+  // where it sees the lane clear, or find the person and track them, instead of waiting blind.
+  const double range = params_.evade.look_range_m;
+  if (!(range > 0.0) || context_.obstacles == nullptr) return std::nullopt;
+  constexpr double kObservedWithin_s = 0.15;  // a track stamped this recently is in view
+  const double now = request.time_s;
+  const Vec3& here = request.current.position_m;
+  std::optional<Vec3> target;
+  double nearest = range;
+  for (const TrackedObstacle& o : context_.obstacles->obstacles()) {
+    Vec3 p = o.position_m;
+    if (o.ghost) {
+      const auto [a, b] = ghostSpanAt(o, now);
+      const Vec3 ab = b - a;
+      const double len2 = ab.head<2>().squaredNorm();
+      const double s =
+          len2 > 0.0 ? std::clamp((here - a).head<2>().dot(ab.head<2>()) / len2, 0.0, 1.0) : 0.0;
+      p = a + s * ab;
+    } else if (now - o.stamp_s <= kObservedWithin_s) {
+      continue;
+    } else {
+      p = context_.obstacles->predictBox(o, now).center();
+    }
+    const double d = (p - here).head<2>().norm();
+    if (d < nearest) {
+      nearest = d;
+      target = p;
+    }
+  }
+  if (!target || nearest < 1e-3) return std::nullopt;
+  const Vec3 to = *target - here;
+  const double yaw = std::atan2(to.y(), to.x());
+  // Within this of the camera's axis the obstacle is in view already: half the field of view,
+  // less 15 degrees for half a body's width and the lane around the point.
+  const double in_view_rad =
+      std::max(0.0, 0.5 * context_.sensor.hfov_deg - 15.0) * std::numbers::pi / 180.0;
+  if (std::abs(wrapAngle(yaw - request.current.yaw_rad)) <= in_view_rad) return std::nullopt;
+  PlanningResult r;
+  r.status = PlanningStatus::kTrajectory;
+  r.trajectory.waypoints = {request.current, {here, yaw}};
+  const std::vector<Pose> rest(r.trajectory.waypoints.begin() + 1, r.trajectory.waypoints.end());
+  r.trajectory.expected_time_s =
+      estimateTrajectoryTime_s(request.current, rest, context_.robot, params_.motion);
+  r.message = "looking at a moving obstacle out of view";
+  r.stats.emplace_back("look", 1.0);
+  char line[160];
+  std::snprintf(line, sizeof(line), "dep: look: turning to (%.2f, %.2f), %.2f m away", target->x(),
+                target->y(), nearest);
+  context_.log.debug(line);
+  return r;
 }
 
 void DepPlanner::plannerData(PlannerData& data) const {

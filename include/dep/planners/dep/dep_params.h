@@ -56,9 +56,14 @@ struct EvadeParams {
   /// ... and a moving track may walk at least this fast [m/s], default 1.0 (a brisk walk; young
   /// tracks' estimates run low).
   double top_speed_mps = 1.0;
+  /// When no way out beats hovering, the robot turns in place to face the nearest moving
+  /// obstacle out of view (a ghost's interval, a coasting track) within this range, so the camera
+  /// can see it clear or find the person [m], default 0 (off; 0 hovers facing where it did).
+  double look_range_m = 0.0;
 
   /// Throws ConfigError naming the field (prefixed by `prefix`): safe_gap_m in [0, 10],
-  /// vertical_gap_m in (0, 10], speed_spread in [0, 1], top_speed_mps in [0, 10].
+  /// vertical_gap_m in (0, 10], speed_spread in [0, 1], top_speed_mps in [0, 10],
+  /// look_range_m in [0, 100].
   void validate(const std::string& prefix) const;
 };
 

@@ -176,6 +176,9 @@ class DepPlanner final : public ExplorationPlanner {
   [[nodiscard]] std::optional<std::int64_t> recentGrowth(double now_s) const;
   PlanningResult replan(const PlanningRequest& request);
   PlanningResult evade(const PlanningRequest& request, const ShortestPathTree& tree);
+  // A turn in place to face the nearest moving obstacle out of view within evade.look_range_m,
+  // or nothing if there is none or the camera already faces it.
+  std::optional<PlanningResult> lookAtUnseen(const PlanningRequest& request) const;
   PlanningResult finish(const PlanningRequest& request, Candidate best, bool goal = true);
   // People (PeopleParams): where confirmed tracks have been, as cells of kTraceCell_m in xy.
   void recordPeople();
