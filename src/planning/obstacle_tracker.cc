@@ -161,10 +161,10 @@ constexpr double kGhostSample_m = 0.2;
 // the centre lies in that floor, and a lane probed there ended where it began.
 constexpr double kGhostProbeBelowTop_m = 0.5;
 
-// The point `s` along a ghost's lane, at the height its lane is probed.
-Vec3 ghostProbe(const TrackedObstacle& b, double s) {
-  Vec3 p = b.position_m + s * b.ghost->direction;
-  p.z() += std::max(0.0, b.half_extent_m.z() - kGhostProbeBelowTop_m);
+// The obstacle's position raised to the height its ghost's lane is probed at.
+Vec3 ghostProbeAnchor(const TrackedObstacle& o) {
+  Vec3 p = o.position_m;
+  p.z() += std::max(0.0, o.half_extent_m.z() - kGhostProbeBelowTop_m);
   return p;
 }
 
@@ -474,8 +474,7 @@ void DynamicObstacleTracker::spawnGhost(const Track& t, double now, const Occupa
   const double s_first = (t.first_center_m - o.position_m).dot(u);
   // How far the lane runs free from the last estimate, up to `limit`, in direction sign * u.
   const double step = 0.5 * map.resolution();
-  Vec3 probe = o.position_m;
-  probe.z() += std::max(0.0, o.half_extent_m.z() - kGhostProbeBelowTop_m);
+  const Vec3 probe = ghostProbeAnchor(o);
   const auto reach = [&](double limit, double sign) {
     double s = 0.0;
     while (s + step <= limit) {
@@ -552,9 +551,10 @@ void DynamicObstacleTracker::updateGhosts(const DepthImage& image, const CameraM
           return true;
       }
     }
-    // Samples along each piece; those seen clear (centre and half a body to either side) are cut
-    // out, and each run of the others stays (the first keeps the piece's id).
+    // Samples along each piece; those seen clear (at chest height, and half a body to either side)
+    // are cut out, and each run of the others stays (the first keeps the piece's id).
     const Vec3 side(-lane.direction.y(), lane.direction.x(), 0.0);
+    const Vec3 probe = ghostProbeAnchor(b);
     const double body =
         std::max(0.0, std::max(b.half_extent_m.x(), b.half_extent_m.y()) - params_.ghost_lateral_m);
     g.pieces.clear();
@@ -567,7 +567,7 @@ void DynamicObstacleTracker::updateGhosts(const DepthImage& image, const CameraM
       for (int k = 0; k <= n; ++k) {
         bool open = false;  // a possible place (not seen clear)
         if (k < n) {
-          const Vec3 p = ghostProbe(b, q.lo_m + k * ds);
+          const Vec3 p = probe + (q.lo_m + k * ds) * lane.direction;
           open = !(clearAt(p) && clearAt(p + body * side) && clearAt(p - body * side));
         }
         if (open && run_start < 0) run_start = k;

@@ -631,6 +631,49 @@ TEST(ObstacleTracker, AGhostIsCutWhereTheCameraSeesItsLaneClear) {
   EXPECT_GT(probed, 0);
 }
 
+// True if a coasting track or a ghost of `confirmed` or `ghosts` may overlap `box` at `t`.
+bool covers(const DynamicObstacleTracker& predictor, const std::vector<TrackedObstacle>& confirmed,
+            const std::vector<TrackedObstacle>& ghosts, const Aabb& box, double t) {
+  for (const auto* list : {&confirmed, &ghosts}) {
+    for (const TrackedObstacle& o : *list) {
+      if (mayOverlap(predictor, o, box, t)) return true;
+    }
+  }
+  return false;
+}
+
+// What a run of one walker to and fro along x = lane_x showed of its ghosts. Checks on every
+// frame that the ghosts stay on the lane's line and, once the walker was tracked, that it is
+// covered (by a coasting track or a ghost) whenever it is out of view.
+struct GhostWalk {
+  int ghost_frames = 0;
+  int unseen = 0;  // frames out of view after the first confirmed track
+  int unseen_covered = 0;
+  double longest_lane_m = 0.0;
+};
+
+GhostWalk checkGhostWalk(const std::vector<FrameRecord>& frames,
+                         const DynamicObstacleTracker& predictor, double lane_x) {
+  GhostWalk g;
+  bool confirmed_once = false;
+  for (const FrameRecord& r : frames) {
+    for (const TrackedObstacle& o : r.ghosts) {
+      ++g.ghost_frames;
+      g.longest_lane_m = std::max(g.longest_lane_m, o.ghost->max_m - o.ghost->min_m);
+      EXPECT_LE(std::abs(ghostSpanAt(o, r.t).first.x() - lane_x), 0.3) << "t = " << r.t;
+      EXPECT_LE(std::abs(ghostSpanAt(o, r.t).second.x() - lane_x), 0.3) << "t = " << r.t;
+    }
+    confirmed_once = confirmed_once || !r.confirmed.empty();
+    if (!confirmed_once || r.walker_in_view[0]) continue;
+    ++g.unseen;
+    const bool covered = covers(predictor, r.confirmed, r.ghosts, r.walker_box[0], r.t);
+    EXPECT_TRUE(covered) << "t = " << r.t << ": walker at y = " << r.walker_box[0].center().y()
+                         << " not covered";
+    g.unseen_covered += covered ? 1 : 0;
+  }
+  return g;
+}
+
 TEST(ObstacleTracker, SomeoneElseOnTheLaneDoesNotEndAGhost) {
   // A walks +y along x = 3.5 at 0.8 m/s from y = 2 at t = 2 s, leaves the view at y ~ 7.2
   // (t ~ 8.5 s) and stands at y = 10, out of view; its track coasts out and leaves a ghost. B,
@@ -655,12 +698,8 @@ TEST(ObstacleTracker, SomeoneElseOnTheLaneDoesNotEndAGhost) {
   for (const ScriptedFrame& f : frames) {
     if (f.t < 11.0) continue;  // A's track has coasted out by then
     ++out_of_view;
-    const Aabb a = personAt(3.5, a_at(f.t));
-    bool covered = false;
-    for (const auto* list : {&f.confirmed, &f.ghosts}) {
-      for (const TrackedObstacle& o : *list) covered = covered || mayOverlap(predictor, o, a, f.t);
-    }
-    EXPECT_TRUE(covered) << "t = " << f.t << ": A at y = " << a_at(f.t) << " not covered";
+    EXPECT_TRUE(covers(predictor, f.confirmed, f.ghosts, personAt(3.5, a_at(f.t)), f.t))
+        << "t = " << f.t << ": A at y = " << a_at(f.t) << " not covered";
     near_b += b_at(f.t) > 6.2 ? 1 : 0;
   }
   EXPECT_GT(out_of_view, 40);
@@ -679,30 +718,9 @@ TEST(ObstacleTracker, AWalkerWhoLeftTheViewStaysCoveredByItsGhostUntilSeenAgain)
   const ObstacleTrackerParams params;
   const DynamicObstacleTracker predictor(params);
   const auto frames = run(s, 24.0, params);
-  bool confirmed_once = false;
-  int unseen_covered = 0, ghost_frames = 0;
-  for (const FrameRecord& r : frames) {
-    for (const TrackedObstacle& o : r.ghosts) {
-      ++ghost_frames;
-      // Ghosts stay on the lane's line.
-      EXPECT_LE(std::abs(ghostSpanAt(o, r.t).first.x() - 3.0), 0.3) << "t = " << r.t;
-      EXPECT_LE(std::abs(ghostSpanAt(o, r.t).second.x() - 3.0), 0.3) << "t = " << r.t;
-    }
-    confirmed_once = confirmed_once || !r.confirmed.empty();
-    if (!confirmed_once || r.walker_in_view[0]) continue;
-    // Out of view after it was tracked: a coasting track or a ghost may overlap its box.
-    bool covered = false;
-    for (const auto* list : {&r.confirmed, &r.ghosts}) {
-      for (const TrackedObstacle& o : *list) {
-        covered = covered || mayOverlap(predictor, o, r.walker_box[0], r.t);
-      }
-    }
-    EXPECT_TRUE(covered) << "t = " << r.t << ": walker at y = " << r.walker_box[0].center().y()
-                         << " not covered";
-    unseen_covered += covered ? 1 : 0;
-  }
-  EXPECT_GE(unseen_covered, 50);  // about 7 s out of view
-  EXPECT_GE(ghost_frames, 30);
+  const GhostWalk g = checkGhostWalk(frames, predictor, 3.0);
+  EXPECT_GE(g.unseen_covered, 50);  // about 7 s out of view
+  EXPECT_GE(g.ghost_frames, 30);
   EXPECT_GE(frames.back().ghosts_left, 1);
   // Seen again for a while: tracked, and the ghost is gone.
   EXPECT_EQ(frames.back().confirmed.size(), 1u);
@@ -725,33 +743,10 @@ TEST(ObstacleTracker, AWalkerOnARaisedWalkwayLeavesAGhostAlongTheWalkway) {
   const ObstacleTrackerParams params;
   const DynamicObstacleTracker predictor(params);
   const auto frames = run(s, 24.0, params);
-  bool confirmed_once = false;
-  int unseen = 0, unseen_covered = 0, ghost_frames = 0;
-  double longest_lane_m = 0.0;
-  for (const FrameRecord& r : frames) {
-    for (const TrackedObstacle& o : r.ghosts) {
-      ++ghost_frames;
-      longest_lane_m = std::max(longest_lane_m, o.ghost->max_m - o.ghost->min_m);
-      EXPECT_LE(std::abs(ghostSpanAt(o, r.t).first.x() - 3.0), 0.3) << "t = " << r.t;
-      EXPECT_LE(std::abs(ghostSpanAt(o, r.t).second.x() - 3.0), 0.3) << "t = " << r.t;
-    }
-    confirmed_once = confirmed_once || !r.confirmed.empty();
-    if (!confirmed_once || r.walker_in_view[0]) continue;
-    ++unseen;
-    bool covered = false;
-    for (const auto* list : {&r.confirmed, &r.ghosts}) {
-      for (const TrackedObstacle& o : *list) {
-        covered = covered || mayOverlap(predictor, o, r.walker_box[0], r.t);
-      }
-    }
-    EXPECT_TRUE(covered) << "t = " << r.t << ": walker at y = " << r.walker_box[0].center().y()
-                         << " not covered";
-    unseen_covered += covered ? 1 : 0;
-  }
-  EXPECT_GE(ghost_frames, 30);
-  EXPECT_GE(longest_lane_m, 6.0);  // the walkway runs 14 m; the lane ends 3 m past the walk seen
-  EXPECT_GE(unseen, 50);
-  EXPECT_EQ(unseen_covered, unseen);
+  const GhostWalk g = checkGhostWalk(frames, predictor, 3.0);
+  EXPECT_GE(g.ghost_frames, 30);
+  EXPECT_GE(g.longest_lane_m, 6.0);  // the walkway runs 14 m; the lane ends 3 m past the walk seen
+  EXPECT_GE(g.unseen, 50);
 }
 
 TEST(ObstacleTracker, AnObjectThatAppearsAndNeverMovesEntersTheMap) {

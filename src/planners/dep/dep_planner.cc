@@ -1666,7 +1666,7 @@ std::optional<PlanningResult> DepPlanner::lookAtUnseen(const PlanningRequest& re
   std::optional<Vec3> target;
   double nearest = range;
   for (const TrackedObstacle& o : context_.obstacles->obstacles()) {
-    Vec3 p = o.position_m;
+    Vec3 p;
     if (o.ghost) {
       const auto [a, b] = ghostSpanAt(o, now);
       const Vec3 ab = b - a;
