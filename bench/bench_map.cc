@@ -184,16 +184,19 @@ void BM_ReachableCensus40x30x3(benchmark::State& state) {
   CensusOptions options;  // closing by one voxel; the planner's adds the rest (args 1, 1)
   options.report_sealed = state.range(0) != 0;
   options.close_feet = options.close_tops = options.open_keeps_columns = state.range(1) != 0;
+  options.close_reach_voxels = static_cast<int>(state.range(2));
   if (!censusReachable(map, robot, half, scratch, options).valid)
     state.SkipWithError("no free voxel at the robot");
   for (auto _ : state)
     benchmark::DoNotOptimize(censusReachable(map, robot, half, scratch, options));
 }
 BENCHMARK(BM_ReachableCensus40x30x3)
-    ->Args({0, 0})
-    ->Args({1, 0})
-    ->Args({1, 1})
-    ->ArgNames({"open_too", "feet_tops"})
+    ->Args({0, 0, 0})
+    ->Args({1, 0, 0})
+    ->Args({1, 1, 0})
+    ->Args({1, 1, 2})
+    ->Args({1, 1, 4})
+    ->ArgNames({"open_too", "feet_tops", "reach"})
     ->Unit(benchmark::kMillisecond);
 
 // Dense vs hashed storage: the same per-frame free-space ray set (rays to each distinct end

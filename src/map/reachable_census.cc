@@ -56,7 +56,8 @@ void dilate(std::vector<std::uint8_t>& mask, std::vector<std::uint8_t>& tmp, con
 // hit_caps: or free but once hit) and seen from the far side, the unknown run between it and the
 // grid's end is marked in `blocked` (padded layout).
 void closeColumnEnds(const OccupancyMap& map, const Padded& g, bool from_bottom, bool hit_caps,
-                     std::vector<std::int32_t>& first, std::vector<std::uint8_t>& blocked) {
+                     int reach, std::vector<std::int32_t>& first, std::vector<std::int32_t>& wide,
+                     std::vector<std::uint8_t>& blocked) {
   constexpr auto kUnknown = static_cast<std::uint8_t>(VoxelState::kUnknown);
   constexpr auto kOccupied = static_cast<std::uint8_t>(VoxelState::kOccupied);
   constexpr auto kFree = static_cast<std::uint8_t>(VoxelState::kFree);
@@ -94,6 +95,46 @@ void closeColumnEnds(const OccupancyMap& map, const Padded& g, bool from_bottom,
       f = surface && seenSide() ? static_cast<std::int32_t>(step) : 0;
       --open_columns;
     }
+  }
+  // A column unknown from the end up to a closed neighbour's cap within `reach` columns is
+  // closed as far: the walkway's solid goes on under the unseen strip along the wall. Runs are
+  // taken from the columns closed above only, so a closing never spreads further than `reach`.
+  if (reach > 0) {
+    // The largest run within `reach` columns: a separable maximum, along x into `wide`, then
+    // along y.
+    wide.assign(first.size(), 0);
+    for (std::int64_t y = 0; y < dy; ++y)
+      for (std::int64_t x = 0; x < dx; ++x) {
+        std::int32_t h = 0;
+        for (std::int64_t xx = std::max<std::int64_t>(0, x - reach);
+             xx <= std::min<std::int64_t>(dx - 1, x + reach); ++xx)
+          h = std::max(h, first[static_cast<std::size_t>(y * dx + xx)]);
+        wide[static_cast<std::size_t>(y * dx + x)] = h;
+      }
+    std::vector<std::int32_t> column(static_cast<std::size_t>(dy));
+    for (std::int64_t x = 0; x < dx; ++x) {
+      for (std::int64_t y = 0; y < dy; ++y)
+        column[static_cast<std::size_t>(y)] = wide[static_cast<std::size_t>(y * dx + x)];
+      for (std::int64_t y = 0; y < dy; ++y) {
+        const auto i = static_cast<std::size_t>(y * dx + x);
+        std::int32_t h = 0;
+        for (std::int64_t yy = std::max<std::int64_t>(0, y - reach);
+             yy <= std::min<std::int64_t>(dy - 1, y + reach); ++yy)
+          h = std::max(h, column[static_cast<std::size_t>(yy)]);
+        if (first[i] > 0) {
+          wide[i] = first[i];
+          continue;
+        }
+        std::int32_t unknown_run = 0;  // the column's unknown run from the end, up to h
+        while (unknown_run < h) {
+          const std::int64_t z = from_bottom ? unknown_run : dz - 1 - unknown_run;
+          if (s[z * layer + static_cast<std::int64_t>(i)] != kUnknown) break;
+          ++unknown_run;
+        }
+        wide[i] = unknown_run;
+      }
+    }
+    first.swap(wide);
   }
   for (std::int64_t y = 0; y < dy; ++y)
     for (std::int64_t x = 0; x < dx; ++x) {
@@ -143,9 +184,11 @@ ReachableCensus regionOf(const OccupancyMap& map, const Vec3& robot_m, const Vec
       }
   }
   if (options.close_feet)
-    closeColumnEnds(map, g, /*from_bottom=*/true, options.hit_caps, scratch.first_known, blocked);
+    closeColumnEnds(map, g, /*from_bottom=*/true, options.hit_caps, options.close_reach_voxels,
+                    scratch.first_known, scratch.first_known_wide, blocked);
   if (options.close_tops)
-    closeColumnEnds(map, g, /*from_bottom=*/false, options.hit_caps, scratch.first_known, blocked);
+    closeColumnEnds(map, g, /*from_bottom=*/false, options.hit_caps, options.close_reach_voxels,
+                    scratch.first_known, scratch.first_known_wide, blocked);
   // The padding walls the flood in. Set before the box dilation, it also keeps the box inside
   // the grid; cleared, it leaves the grid's edge open (the closing above may have marked it).
   const auto setPadding = [&](std::uint8_t v) {

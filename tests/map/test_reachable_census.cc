@@ -57,11 +57,24 @@ ReachableCensus reachableOracle(const OccupancyMap& map, const Vec3& robot_m, co
     }
     return false;
   };
+  // With close_reach_voxels: w's column is unknown from w to the grid's end, and a voxel at w's
+  // height in a column at most that far away sideways ends a run.
+  const auto reachRun = [&](const VoxelIndex& w, int dz) {
+    for (VoxelIndex v = w; map.contains(v); v.z() += dz)
+      if (map.state(v) != VoxelState::kUnknown) return false;
+    const int r = options.close_reach_voxels;
+    for (int dx = -r; dx <= r; ++dx)
+      for (int dy = -r; dy <= r; ++dy) {
+        const VoxelIndex n = w + VoxelIndex(dx, dy, 0);
+        if (map.contains(n) && map.state(n) == VoxelState::kUnknown && endRun(n, dz)) return true;
+      }
+    return false;
+  };
   const auto solid = [&](const VoxelIndex& w) {
     if (map.state(w) == VoxelState::kOccupied) return true;
     if (map.state(w) != VoxelState::kUnknown) return false;
-    if (options.close_feet && endRun(w, -1)) return true;
-    if (options.close_tops && endRun(w, +1)) return true;
+    if (options.close_feet && (endRun(w, -1) || reachRun(w, -1))) return true;
+    if (options.close_tops && (endRun(w, +1) || reachRun(w, +1))) return true;
     if (options.close_unknown_voxels <= 0) return false;
     for (const VoxelIndex& o : all)
       if (map.state(o) == VoxelState::kOccupied &&
@@ -163,6 +176,7 @@ TEST(ReachableCensus, MatchesADirectFloodOnRandomMaps) {
     options.close_tops = (trial / 2) % 3 == 0;
     options.open_keeps_columns = (trial / 3) % 2 == 0;
     options.hit_caps = (trial / 4) % 2 == 0;
+    options.close_reach_voxels = (trial / 5) % 3;
     const ReachableCensus got = censusReachable(map, robot, half, options);
     const ReachableCensus want = reachableOracle(map, robot, half, options);
     ASSERT_EQ(got.valid, want.valid) << trial;
@@ -182,6 +196,7 @@ TEST(ReachableCensus, MatchesADirectFloodOnRandomMaps) {
       wide.close_feet = options.close_feet;
       wide.close_tops = options.close_tops;
       wide.hit_caps = options.hit_caps;
+      wide.close_reach_voxels = options.close_reach_voxels;
     }
     const ReachableCensus open = reachableOracle(map, robot, half, wide, &open_set);
     (void)reachableOracle(map, robot, half, options, &narrow_set);
@@ -318,6 +333,33 @@ TEST(ReachableCensus, WhatStandsOnTheFloorIsSolidUnderItsSeenTop) {
   const ReachableCensus plain = censusReachable(ceiling, robot, half, options);
   options.close_feet = true;
   EXPECT_EQ(censusReachable(ceiling, robot, half, options).unknown, plain.unknown);
+}
+
+TEST(ReachableCensus, ASeenTopGoesOnUnderAnUnseenPatchWithCloseReach) {
+  // The stage's top has an unseen 5 x 5 patch whose columns are unknown down to the floor (as the
+  // auditorium's walkway along the back wall, never looked at), with free voxels over it: the
+  // patch's columns have no cap of their own, so close_feet alone leaves them open.
+  const Vec3 half(0.2, 0.2, 0.15);
+  const Vec3 robot(0.5, 1.5, 0.9);
+  const OccupancyMap map = hallAndStage();
+  CensusOptions options{0, true};
+  options.close_feet = true;
+  const ReachableCensus feet = censusReachable(map, robot, half, options);
+  ASSERT_TRUE(feet.valid);
+  // One column sideways closes the patch's rim only: its inner 3 x 3 columns, two from the
+  // capped ones, still take the box down.
+  options.close_reach_voxels = 1;
+  const ReachableCensus rim = censusReachable(map, robot, half, options);
+  EXPECT_LT(rim.reached, feet.reached);
+  options.close_reach_voxels = 2;
+  const ReachableCensus reach = censusReachable(map, robot, half, options);
+  ASSERT_TRUE(reach.valid);
+  EXPECT_LT(reach.reached, rim.reached);
+  EXPECT_LT(reach.unknown, rim.unknown);
+  // Left unknown in the region: the stage's unseen front face (x = 8, three layers, from the
+  // hall), the patch itself (the box over it dips into the top layer), and the layer under the
+  // patch grown by a voxel, seen by the box's outer shell.
+  EXPECT_EQ(reach.unknown, 15 * 3 + 5 * 5 + 7 * 7);
 }
 
 TEST(ReachableCensus, ATopReadFreeWhereRaysGrazedItStillClosesWithHitCaps) {

@@ -1303,6 +1303,10 @@ TEST(DepPlanner, ParamsRoundTripAndErrorsNameTheField) {
     expectRejected("census_dark_fraction", value, "census_dark_fraction");
   for (const char* value : {"-1", "11"})
     expectRejected("census_close_voxels", value, "dep.census_close_voxels");
+  p.census_close_reach = 3;
+  EXPECT_EQ(DepParams::fromParams(p.toParams()).census_close_reach, 3);
+  for (const char* value : {"-1", "11"})
+    expectRejected("census_close_reach", value, "dep.census_close_reach");
   p.unseen_goal_factor = 0.6;
   EXPECT_DOUBLE_EQ(DepParams::fromParams(p.toParams()).unseen_goal_factor, 0.6);
   for (const char* value : {"0", "1.5", "nan"})

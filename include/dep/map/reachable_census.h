@@ -78,6 +78,11 @@ struct CensusOptions {
   /// missed by those that graze over it, so a seen top is a patchwork of occupied and free voxels
   /// whose free ones would open the solid under it. false = off.
   bool hit_caps = false;
+  /// With close_feet (close_tops): a column unknown from the grid's bottom (top) at least as far
+  /// as a run closed within this many columns sideways (any direction, a square) is closed as
+  /// far. A seen top goes on under an unseen strip next to it: a walkway whose strip along the
+  /// back wall was never seen otherwise lets the flood down into the solid under it. 0 = off.
+  int close_reach_voxels = 0;
   /// The open census of report_sealed keeps close_feet and close_tops, so that only what the
   /// closing by close_unknown_voxels cuts off is reported as sealed. false = the open census
   /// drops them too.
@@ -90,8 +95,9 @@ struct CensusScratch {
   std::vector<std::uint8_t> mask;
   std::vector<std::uint8_t> tmp;
   std::vector<std::int32_t> queue;
-  std::vector<std::uint8_t> open;         ///< the open region, with report_sealed
-  std::vector<std::int32_t> first_known;  ///< per column, with close_feet or close_tops
+  std::vector<std::uint8_t> open;              ///< the open region, with report_sealed
+  std::vector<std::int32_t> first_known;       ///< per column, with close_feet or close_tops
+  std::vector<std::int32_t> first_known_wide;  ///< the same with close_reach_voxels
 };
 
 /// O(grid voxels): separable dilations and one flood fill.

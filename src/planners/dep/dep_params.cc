@@ -56,6 +56,7 @@ void visit(DepParams& p, const FieldVisitor& v) {
   v.real("slow_growth", p.slow_growth);
   v.real("slow_window_s", p.slow_window_s);
   v.integer("census_close_voxels", p.census_close_voxels);
+  v.integer("census_close_reach", p.census_close_reach);
   v.flag("census_close_feet", p.census_close_feet);
   v.flag("census_close_tops", p.census_close_tops);
   v.flag("census_hit_caps", p.census_hit_caps);
@@ -196,6 +197,9 @@ void DepParams::validate(const std::string& prefix) const {
   if (census_close_voxels < 0 || census_close_voxels > 10)
     throw ConfigError(f + "census_close_voxels",
                       "must be in [0, 10], got " + std::to_string(census_close_voxels));
+  if (census_close_reach < 0 || census_close_reach > 10)
+    throw ConfigError(f + "census_close_reach",
+                      "must be in [0, 10], got " + std::to_string(census_close_reach));
   optimizer.validate(f + "optimizer");
   threat.validate(f + "threat");
   requirePositive(evade_radius_m, f + "evade_radius_m");

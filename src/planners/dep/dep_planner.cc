@@ -1094,6 +1094,7 @@ DepPlanner::CensusEstimate DepPlanner::takeCensus(const Vec3& robot_m, Reachable
   census_options.close_feet = params_.census_close_feet;
   census_options.close_tops = params_.census_close_tops;
   census_options.hit_caps = params_.census_hit_caps;
+  census_options.close_reach_voxels = params_.census_close_reach;
   census_options.open_keeps_columns = !params_.census_guard_columns;
   census_options.report_sealed = true;
   census = censusReachable(*context_.map, robot_m, 0.5 * context_.robot.size_m, census_scratch_,

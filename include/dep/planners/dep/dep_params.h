@@ -139,10 +139,11 @@ struct DepParams {
   /// ReachableCensus of the map at the robot) is at least this fraction (not in the paper): the
   /// planner's own coverage estimate. The last per cent of a map takes minutes of mop-up trips
   /// for a few voxels each; this ends the run when the map says little is left. In [0, 1], 0
-  /// turns it off; default 0.955 (docs/dep-planner.md: in 24 recorded runs the estimate was
-  /// within 0.5-2 points below the true coverage in 8 of 12 scenarios, and far below it where
-  /// unseen surfaces open the flood to the space behind them, so there it never fires).
-  double complete_known_fraction = 0.955;
+  /// turns it off; default 0.959 (docs/dep-planner.md: 0.955 until session 26, when
+  /// census_close_reach made the estimate overshoot the truth by up to 1.5 points where a
+  /// person's returns cap a column beside an unseen floor; 0.959 keeps every run at 0.95 or
+  /// more).
+  double complete_known_fraction = 0.959;
   /// Where nothing reachable is worth a goal, even through narrow doors, evaluate the nodes no
   /// edge joins to the robot's part of the roadmap (a room seen through a door no straight edge
   /// passes), and join those worth a goal by the bare robot box's shortest path through known
@@ -179,6 +180,12 @@ struct DepParams {
   /// The estimate gets closer to the truth, but over 20 auditorium seeds the runs did not end
   /// sooner (docs/dep-planner.md).
   bool census_hit_caps = false;
+  /// With the column rules, a column unknown from the grid's end as far as a run closed within
+  /// this many columns sideways is closed as far (CensusOptions::close_reach_voxels), in [0, 10],
+  /// default 2 (0 = off): a seen top then goes on under an unseen strip beside it, such as the
+  /// auditorium's walkway along its back wall (docs/dep-planner.md: over 190 runs, 31 late stops
+  /// became 23, with complete_known_fraction 0.959).
+  int census_close_reach = 2;
   /// The dark guard (census_dark_fraction) also judges what the column rules cut off: the open
   /// census then drops them too. Default false: the open census keeps them, and only what the
   /// closing by census_close_voxels seals is judged. The column rules close unknown runs only, so
