@@ -100,41 +100,30 @@ void closeColumnEnds(const OccupancyMap& map, const Padded& g, bool from_bottom,
   // closed as far: the walkway's solid goes on under the unseen strip along the wall. Runs are
   // taken from the columns closed above only, so a closing never spreads further than `reach`.
   if (reach > 0) {
-    // The largest run within `reach` columns: a separable maximum, along x into `wide`, then
-    // along y.
+    // The longest run closed within `reach` columns, a separable maximum: along x into `wide`,
+    // then along y in place (each column copied out first).
     wide.assign(first.size(), 0);
     for (std::int64_t y = 0; y < dy; ++y)
-      for (std::int64_t x = 0; x < dx; ++x) {
-        std::int32_t h = 0;
+      for (std::int64_t x = 0; x < dx; ++x)
         for (std::int64_t xx = std::max<std::int64_t>(0, x - reach);
              xx <= std::min<std::int64_t>(dx - 1, x + reach); ++xx)
-          h = std::max(h, first[static_cast<std::size_t>(y * dx + xx)]);
-        wide[static_cast<std::size_t>(y * dx + x)] = h;
-      }
-    std::vector<std::int32_t> column(static_cast<std::size_t>(dy));
+          wide[y * dx + x] = std::max(wide[y * dx + x], first[y * dx + xx]);
+    std::vector<std::int32_t> line(static_cast<std::size_t>(dy));
     for (std::int64_t x = 0; x < dx; ++x) {
+      for (std::int64_t y = 0; y < dy; ++y) line[y] = wide[y * dx + x];
       for (std::int64_t y = 0; y < dy; ++y)
-        column[static_cast<std::size_t>(y)] = wide[static_cast<std::size_t>(y * dx + x)];
-      for (std::int64_t y = 0; y < dy; ++y) {
-        const auto i = static_cast<std::size_t>(y * dx + x);
-        std::int32_t h = 0;
         for (std::int64_t yy = std::max<std::int64_t>(0, y - reach);
              yy <= std::min<std::int64_t>(dy - 1, y + reach); ++yy)
-          h = std::max(h, column[static_cast<std::size_t>(yy)]);
-        if (first[i] > 0) {
-          wide[i] = first[i];
-          continue;
-        }
-        std::int32_t unknown_run = 0;  // the column's unknown run from the end, up to h
-        while (unknown_run < h) {
-          const std::int64_t z = from_bottom ? unknown_run : dz - 1 - unknown_run;
-          if (s[z * layer + static_cast<std::int64_t>(i)] != kUnknown) break;
-          ++unknown_run;
-        }
-        wide[i] = unknown_run;
-      }
+          wide[y * dx + x] = std::max(wide[y * dx + x], line[yy]);
     }
-    first.swap(wide);
+    // A column without a run of its own is closed as far as it is unknown from the end, up to
+    // that run's length.
+    for (std::int64_t i = 0; i < layer; ++i) {
+      if (first[i] > 0) continue;
+      std::int32_t run = 0;
+      while (run < wide[i] && s[(from_bottom ? run : dz - 1 - run) * layer + i] == kUnknown) ++run;
+      first[i] = run;
+    }
   }
   for (std::int64_t y = 0; y < dy; ++y)
     for (std::int64_t x = 0; x < dx; ++x) {

@@ -56,12 +56,15 @@ double pointRectDistance(const Vec3& p, const Vec3& lo, const Vec3& hi) {
 
 }  // namespace
 
-double xySegmentDistance(const Vec3& p, const Vec3& a, const Vec3& b) {
+Vec3 xyNearestOnSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
   const Eigen::Vector2d ab = (b - a).head<2>();
-  const Eigen::Vector2d ap = (p - a).head<2>();
   const double len2 = ab.squaredNorm();
-  const double s = len2 > 0.0 ? std::clamp(ap.dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (ap - s * ab).norm();
+  const double s = len2 > 0.0 ? std::clamp((p - a).head<2>().dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return a + s * (b - a);
+}
+
+double xySegmentDistance(const Vec3& p, const Vec3& a, const Vec3& b) {
+  return (p - xyNearestOnSegment(p, a, b)).head<2>().norm();
 }
 
 std::pair<Vec3, Vec3> ghostSpanAt(const TrackedObstacle& o, double time_s) {

@@ -58,6 +58,10 @@ class ObstaclePredictor {
   [[nodiscard]] virtual Aabb predictBox(const TrackedObstacle& o, double time_s) const = 0;
 };
 
+/// The point of segment [a, b] nearest to point p in the horizontal plane (z ignored in the
+/// choice; the point's z is the segment's there).
+[[nodiscard]] Vec3 xyNearestOnSegment(const Vec3& p, const Vec3& a, const Vec3& b);
+
 /// Distance in the horizontal plane from point p to the segment [a, b] (z ignored) [m].
 [[nodiscard]] double xySegmentDistance(const Vec3& p, const Vec3& a, const Vec3& b);
 

@@ -1670,11 +1670,7 @@ std::optional<PlanningResult> DepPlanner::lookAtUnseen(const PlanningRequest& re
     Vec3 p;
     if (o.ghost) {
       const auto [a, b] = ghostSpanAt(o, now);
-      const Vec3 ab = b - a;
-      const double len2 = ab.head<2>().squaredNorm();
-      const double s =
-          len2 > 0.0 ? std::clamp((here - a).head<2>().dot(ab.head<2>()) / len2, 0.0, 1.0) : 0.0;
-      p = a + s * ab;
+      p = xyNearestOnSegment(here, a, b);
     } else if (now - o.stamp_s <= kObservedWithin_s) {
       continue;
     } else {
@@ -1696,10 +1692,10 @@ std::optional<PlanningResult> DepPlanner::lookAtUnseen(const PlanningRequest& re
   if (std::abs(wrapAngle(yaw - request.current.yaw_rad)) <= in_view_rad) return std::nullopt;
   PlanningResult r;
   r.status = PlanningStatus::kTrajectory;
-  r.trajectory.waypoints = {request.current, {here, yaw}};
-  const std::vector<Pose> rest(r.trajectory.waypoints.begin() + 1, r.trajectory.waypoints.end());
+  const Pose turned{here, yaw};
+  r.trajectory.waypoints = {request.current, turned};
   r.trajectory.expected_time_s =
-      estimateTrajectoryTime_s(request.current, rest, context_.robot, params_.motion);
+      estimateTrajectoryTime_s(request.current, {turned}, context_.robot, params_.motion);
   r.message = "looking at a moving obstacle out of view";
   r.stats.emplace_back("look", 1.0);
   char line[160];

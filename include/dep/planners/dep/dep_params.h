@@ -140,8 +140,8 @@ struct DepParams {
   /// planner's own coverage estimate. The last per cent of a map takes minutes of mop-up trips
   /// for a few voxels each; this ends the run when the map says little is left. In [0, 1], 0
   /// turns it off; default 0.959 (docs/dep-planner.md: 0.955 until session 26, when
-  /// census_close_reach made the estimate overshoot the truth by up to 1.5 points where a
-  /// person's returns cap a column beside an unseen floor; 0.959 keeps every run at 0.95 or
+  /// census_close_reach made the estimate overshoot the truth by up to a point, where a person's
+  /// returns cap columns beside an unseen floor; with 0.959 every run of 190 ended at 0.952 or
   /// more).
   double complete_known_fraction = 0.959;
   /// Where nothing reachable is worth a goal, even through narrow doors, evaluate the nodes no
