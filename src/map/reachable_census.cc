@@ -104,17 +104,23 @@ void closeColumnEnds(const OccupancyMap& map, const Padded& g, bool from_bottom,
     // then along y in place (each column copied out first).
     wide.assign(first.size(), 0);
     for (std::int64_t y = 0; y < dy; ++y)
-      for (std::int64_t x = 0; x < dx; ++x)
+      for (std::int64_t x = 0; x < dx; ++x) {
+        std::int32_t h = 0;
         for (std::int64_t xx = std::max<std::int64_t>(0, x - reach);
              xx <= std::min<std::int64_t>(dx - 1, x + reach); ++xx)
-          wide[y * dx + x] = std::max(wide[y * dx + x], first[y * dx + xx]);
+          h = std::max(h, first[y * dx + xx]);
+        wide[y * dx + x] = h;
+      }
     std::vector<std::int32_t> line(static_cast<std::size_t>(dy));
     for (std::int64_t x = 0; x < dx; ++x) {
       for (std::int64_t y = 0; y < dy; ++y) line[y] = wide[y * dx + x];
-      for (std::int64_t y = 0; y < dy; ++y)
+      for (std::int64_t y = 0; y < dy; ++y) {
+        std::int32_t h = 0;
         for (std::int64_t yy = std::max<std::int64_t>(0, y - reach);
              yy <= std::min<std::int64_t>(dy - 1, y + reach); ++yy)
-          wide[y * dx + x] = std::max(wide[y * dx + x], line[yy]);
+          h = std::max(h, line[yy]);
+        wide[y * dx + x] = h;
+      }
     }
     // A column without a run of its own is closed as far as it is unknown from the end, up to
     // that run's length.
