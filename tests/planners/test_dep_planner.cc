@@ -41,6 +41,13 @@ double nominalGap(const TrackedObstacle& o, const Vec3& half, double horizon_s,
   return gap;
 }
 
+// The value of the per-call statistic `name` in `r`, or -1 if it has none.
+double stat(const PlanningResult& r, const std::string& name) {
+  for (const auto& [key, value] : r.stats)
+    if (key == name) return value;
+  return -1.0;
+}
+
 struct World {
   Aabb bounds{Vec3(0, 0, 0), Vec3(12, 8, 3)};
   OccupancyMap map{OccupancyMapParams{}, bounds};
@@ -221,12 +228,6 @@ TEST(DepPlanner, TheInFlightCheckTakesTheCensusStopWithoutTouchingThePlan) {
   openPocket(w);
   const double known =
       censusReachable(w.map, Vec3(6, 4, 1.5), Vec3(0.2, 0.2, 0.15)).knownFraction();
-  const auto stat = [](const PlanningResult& r, const std::string& name) {
-    for (const auto& [n, v] : r.stats) {
-      if (n == name) return v;
-    }
-    return -1.0;
-  };
   DepParams p = noRefine();
   p.min_goal_gain = 1.0;
   p.complete_known_fraction = known - 1e-6;
@@ -324,6 +325,90 @@ TEST(DepPlanner, TheSlowGrowthStopWaitsForAWindowWithoutGrowth) {
   clock.reset(20.0);
   EXPECT_NE(off.checkComplete(requestAt(Vec3(6, 4, 1.5), 0.0, 20.0)).status,
             PlanningStatus::kComplete);
+}
+
+TEST(DepPlanner, TheRevealStopWaitsForAJumpInTheWindow) {
+  // The hall with its 144-voxel pocket; the estimate is below complete_known_fraction (1) but at
+  // reveal_known_fraction. The stop takes the map's growth over the window before the call.
+  World w({Vec3(6, 4, 1.5)}, 100.0);
+  const VoxelIndex lo = openPocket(w);
+  const ReachableCensus census = censusReachable(w.map, Vec3(6, 4, 1.5), Vec3(0.2, 0.2, 0.15));
+  SimClock clock;
+  w.context.clock = &clock;
+  DepParams p = noRefine();
+  p.min_goal_gain = 1.0;  // the pocket's rest is worth a goal: only a census stop ends the run
+  p.complete_known_fraction = 1.0;
+  p.reveal_known_fraction = census.knownFraction() - 0.001;
+  p.reveal_window_s = 5.0;
+  // 24 newly known voxels are at least this, none is less.
+  p.reveal_growth = 24.0 / static_cast<double>(census.region);
+  const auto updateAt = [&](DepPlanner& planner, double t) {
+    clock.reset(t);
+    planner.mapUpdated(MapUpdate{});
+  };
+  DepPlanner planner(p);
+  planner.setup(w.context);
+  const auto checkAt = [&](double t) {
+    clock.reset(t);
+    return planner.checkComplete(requestAt(Vec3(6, 4, 1.5), 0.0, t));
+  };
+  updateAt(planner, 0.0);
+  updateAt(planner, 2.0);
+  // Nothing grew yet.
+  EXPECT_NE(checkAt(4.0).status, PlanningStatus::kComplete);
+  // 24 voxels of the pocket become known at t = 5.5.
+  updateAt(planner, 5.0);
+  clock.reset(5.5);
+  for (int x = 0; x < 6; ++x)
+    for (int y = 0; y < 4; ++y) w.map.setState(lo + VoxelIndex(x, y, 0), VoxelState::kFree);
+  planner.mapUpdated(MapUpdate{});
+  updateAt(planner, 8.0);
+  // From 5 s (before the growth) to 10 s: 24 voxels, enough.
+  const PlanningResult jumped = checkAt(10.0);
+  EXPECT_EQ(jumped.status, PlanningStatus::kComplete) << jumped.message;
+  EXPECT_NE(jumped.message.find("just after the map grew by 24 voxels in 5 s"), std::string::npos)
+      << jumped.message;
+  // From 5.5 s to 10.5 s: none.
+  EXPECT_NE(checkAt(10.5).status, PlanningStatus::kComplete);
+  // plan() takes the same stop, and reports the growth it saw.
+  const PlanningResult planned = planner.plan(requestAt(Vec3(6, 4, 1.5), 0.0, 10.0), {});
+  EXPECT_EQ(planned.status, PlanningStatus::kComplete) << planned.message;
+  EXPECT_NE(planned.message.find("just after"), std::string::npos) << planned.message;
+  EXPECT_EQ(stat(planned, "reveal_grown"), 24.0);
+  // The same 24 voxels against one voxel more of growth, or a higher estimate: no stop.
+  const auto afterJump = [&](const DepParams& q, bool plan = false) {
+    DepPlanner other(q);
+    other.setup(w.context);
+    for (int x = 0; x < 6; ++x)
+      for (int y = 0; y < 4; ++y) w.map.setState(lo + VoxelIndex(x, y, 0), VoxelState::kUnknown);
+    updateAt(other, 5.0);
+    for (int x = 0; x < 6; ++x)
+      for (int y = 0; y < 4; ++y) w.map.setState(lo + VoxelIndex(x, y, 0), VoxelState::kFree);
+    updateAt(other, 5.5);
+    clock.reset(10.0);
+    const PlanningRequest at = requestAt(Vec3(6, 4, 1.5), 0.0, 10.0);
+    return plan ? other.plan(at, {}) : other.checkComplete(at);
+  };
+  EXPECT_EQ(afterJump(p).status, PlanningStatus::kComplete);
+  DepParams more = p;
+  more.reveal_growth = 25.0 / static_cast<double>(census.region);
+  EXPECT_NE(afterJump(more).status, PlanningStatus::kComplete);
+  DepParams higher = p;
+  higher.reveal_known_fraction = 0.9999;
+  EXPECT_NE(afterJump(higher).status, PlanningStatus::kComplete);
+  // Growth beyond reveal_growth_max is a room opening, not a pocket: no stop.
+  DepParams capped = p;
+  capped.reveal_growth = 12.0 / static_cast<double>(census.region);
+  capped.reveal_growth_max = 23.0 / static_cast<double>(census.region);
+  EXPECT_NE(afterJump(capped).status, PlanningStatus::kComplete);
+  capped.reveal_growth_max = 24.0 / static_cast<double>(census.region);
+  EXPECT_EQ(afterJump(capped).status, PlanningStatus::kComplete);
+  // Off (reveal_known_fraction 0): no stop, and no growth reported.
+  DepParams off = p;
+  off.reveal_known_fraction = 0.0;
+  const PlanningResult o = afterJump(off, true);
+  EXPECT_NE(o.status, PlanningStatus::kComplete) << o.message;
+  EXPECT_EQ(stat(o, "reveal_grown"), -1.0);
 }
 
 // Two rooms split by a wall (x 5.8-6.2) with a 0.6 m door (y 2.8-3.4, z 0.4-2.0): the bare robot
@@ -609,11 +694,6 @@ TEST(DepPlanner, SmallGoalsAreTakenWhileTheCensusSaysMuchIsUnseen) {
     EXPECT_LT(census.knownFraction(), 0.95);
     EXPECT_GE(census.openKnownFraction(), census.knownFraction() - 0.01);
     return planInTheHall(w, set);
-  };
-  const auto stat = [](const PlanningResult& r, const std::string& name) {
-    for (const auto& [key, value] : r.stats)
-      if (key == name) return value;
-    return -1.0;
   };
   double estimate = 0.0;
   const PlanningResult first = plan([](DepParams&) {}, &estimate);
@@ -1324,6 +1404,21 @@ TEST(DepPlanner, ParamsRoundTripAndErrorsNameTheField) {
     for (const char* value : {"-0.1", "1.5", "nan"}) expectRejected(name, value, name);
   for (const char* value : {"0", "-1", "nan"})
     expectRejected("slow_window_s", value, "slow_window_s");
+  p.reveal_known_fraction = 0.95;
+  p.reveal_growth = 0.02;
+  p.reveal_growth_max = 0.04;
+  p.reveal_window_s = 40.0;
+  const DepParams reveal = DepParams::fromParams(p.toParams());
+  EXPECT_DOUBLE_EQ(reveal.reveal_known_fraction, 0.95);
+  EXPECT_DOUBLE_EQ(reveal.reveal_growth, 0.02);
+  EXPECT_DOUBLE_EQ(reveal.reveal_growth_max, 0.04);
+  EXPECT_DOUBLE_EQ(reveal.reveal_window_s, 40.0);
+  for (const char* name : {"reveal_known_fraction", "reveal_growth", "reveal_growth_max"})
+    for (const char* value : {"-0.1", "1.5", "nan"}) expectRejected(name, value, name);
+  // The cap below the growth asked for (default 0.01) is a contradiction.
+  expectRejected("reveal_growth_max", "0.005", "reveal_growth_max");
+  for (const char* value : {"0", "-1", "nan"})
+    expectRejected("reveal_window_s", value, "reveal_window_s");
 }
 
 }  // namespace

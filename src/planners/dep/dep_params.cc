@@ -55,6 +55,10 @@ void visit(DepParams& p, const FieldVisitor& v) {
   v.flag("link_islands", p.link_islands);
   v.real("slow_growth", p.slow_growth);
   v.real("slow_window_s", p.slow_window_s);
+  v.real("reveal_known_fraction", p.reveal_known_fraction);
+  v.real("reveal_growth", p.reveal_growth);
+  v.real("reveal_growth_max", p.reveal_growth_max);
+  v.real("reveal_window_s", p.reveal_window_s);
   v.integer("census_close_voxels", p.census_close_voxels);
   v.integer("census_close_reach", p.census_close_reach);
   v.flag("census_close_feet", p.census_close_feet);
@@ -185,6 +189,10 @@ void DepParams::validate(const std::string& prefix) const {
   requireInRange(slow_known_fraction, 0.0, 1.0, f + "slow_known_fraction");
   requireInRange(slow_growth, 0.0, 1.0, f + "slow_growth");
   requirePositive(slow_window_s, f + "slow_window_s");
+  requireInRange(reveal_known_fraction, 0.0, 1.0, f + "reveal_known_fraction");
+  requireInRange(reveal_growth, 0.0, 1.0, f + "reveal_growth");
+  requireInRange(reveal_growth_max, reveal_growth, 1.0, f + "reveal_growth_max");
+  requirePositive(reveal_window_s, f + "reveal_window_s");
   requireFinite(census_dark_fraction, f + "census_dark_fraction");
   if (!(census_dark_fraction >= 0.0 && census_dark_fraction <= 1.0))
     throw ConfigError(f + "census_dark_fraction",

@@ -131,11 +131,12 @@ bool DepPlanner::dead(NodeId id) const {
 void DepPlanner::mapUpdated(const MapUpdate& update) {
   if (!ready_) return;
   recordPeople();
-  if (context_.clock != nullptr && params_.slow_known_fraction > 0.0) {
+  const double window = historyWindow();
+  if (context_.clock != nullptr && window > 0.0) {
     const double now = context_.clock->now_s();
     known_history_.emplace_back(now, context_.map->knownCount());
     // Keep the newest entry at or before the window's start, and everything after it.
-    while (known_history_.size() > 1 && known_history_[1].first <= now - params_.slow_window_s)
+    while (known_history_.size() > 1 && known_history_[1].first <= now - window)
       known_history_.pop_front();
   }
   if (roadmap_.nodeCount() == 0 || update.empty()) return;
@@ -1081,6 +1082,12 @@ PlanningResult DepPlanner::plan(const PlanningRequest& request, const Terminatio
     r.stats.emplace_back("sealed", static_cast<double>(stats_.census.sealed));
     r.stats.emplace_back("sealed_free", static_cast<double>(stats_.census.sealed_free));
   }
+  if (params_.reveal_known_fraction > 0.0) {
+    if (const std::optional<std::int64_t> grown =
+            recentGrowth(request.time_s, params_.reveal_window_s)) {
+      r.stats.emplace_back("reveal_grown", static_cast<double>(*grown));
+    }
+  }
   if (stats_.judged) {
     r.stats.emplace_back("outing_gain", stats_.outing_gain);
     r.stats.emplace_back("outing_revealed", stats_.outing_revealed);
@@ -1110,8 +1117,15 @@ DepPlanner::CensusEstimate DepPlanner::takeCensus(const Vec3& robot_m, Reachable
   return est;
 }
 
-std::optional<std::int64_t> DepPlanner::recentGrowth(double now_s) const {
-  const double from = now_s - params_.slow_window_s;
+double DepPlanner::historyWindow() const {
+  double window = 0.0;
+  if (params_.slow_known_fraction > 0.0) window = params_.slow_window_s;
+  if (params_.reveal_known_fraction > 0.0) window = std::max(window, params_.reveal_window_s);
+  return window;
+}
+
+std::optional<std::int64_t> DepPlanner::recentGrowth(double now_s, double window_s) const {
+  const double from = now_s - window_s;
   // The newest entry at or before the window's start.
   auto it = std::upper_bound(known_history_.begin(), known_history_.end(), from,
                              [](double t, const auto& e) { return t < e.first; });
@@ -1128,7 +1142,7 @@ std::optional<PlanningResult> DepPlanner::censusStop(const ReachableCensus& cens
   const std::int64_t region = estimate.closed ? census.region : census.open_region;
   if (params_.slow_known_fraction > 0.0 && estimate.known_fraction >= params_.slow_known_fraction &&
       estimate.known_fraction < params_.complete_known_fraction) {
-    const std::optional<std::int64_t> grown = recentGrowth(now_s);
+    const std::optional<std::int64_t> grown = recentGrowth(now_s, params_.slow_window_s);
     if (grown && static_cast<double>(*grown) < params_.slow_growth * static_cast<double>(region)) {
       char line[240];
       std::snprintf(line, sizeof(line),
@@ -1138,6 +1152,26 @@ std::optional<PlanningResult> DepPlanner::censusStop(const ReachableCensus& cens
                     estimate.closed ? ", unseen gaps in surfaces closed" : "",
                     static_cast<long long>(*grown), params_.slow_window_s,
                     100.0 * params_.slow_growth);
+      r.message = line;
+      return r;
+    }
+  }
+  if (params_.reveal_known_fraction > 0.0 &&
+      estimate.known_fraction >= params_.reveal_known_fraction &&
+      !(params_.complete_known_fraction > 0.0 &&
+        estimate.known_fraction >= params_.complete_known_fraction)) {
+    const std::optional<std::int64_t> grown = recentGrowth(now_s, params_.reveal_window_s);
+    const double size = static_cast<double>(region);
+    if (grown && static_cast<double>(*grown) >= params_.reveal_growth * size &&
+        static_cast<double>(*grown) <= params_.reveal_growth_max * size) {
+      char line[260];
+      std::snprintf(line, sizeof(line),
+                    "%.1f %% of the reachable space is known (at least %.1f %%%s) just after the "
+                    "map grew by %lld voxels in %.0f s (%.2f-%.2f %% of the region)",
+                    100.0 * estimate.known_fraction, 100.0 * params_.reveal_known_fraction,
+                    estimate.closed ? ", unseen gaps in surfaces closed" : "",
+                    static_cast<long long>(*grown), params_.reveal_window_s,
+                    100.0 * params_.reveal_growth, 100.0 * params_.reveal_growth_max);
       r.message = line;
       return r;
     }

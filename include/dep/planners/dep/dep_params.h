@@ -160,6 +160,20 @@ struct DepParams {
   double slow_known_fraction = 0.0;
   double slow_growth = 0.003;
   double slow_window_s = 20.0;
+  /// The reveal stop (not in the paper): also complete once the estimate is at least
+  /// reveal_known_fraction and the map grew by reveal_growth to reveal_growth_max times the
+  /// census region over the last reveal_window_s of simulated time. A map's last per cent comes
+  /// as a creep of small finds with a jump now and then, when a goal's view opens a pocket; a
+  /// run that stops on the creep is late by the creep's length, one that stops just after a
+  /// jump is not, so just after a jump a slightly lower estimate than complete_known_fraction is
+  /// taken. Growth beyond reveal_growth_max is a room opening, not a pocket: the map, and the
+  /// estimate with it, is still changing fast. The fractions in [0, 1] (reveal_known_fraction 0
+  /// turns the rule off; reveal_growth_max >= reveal_growth), the window > 0 s; defaults 0.955,
+  /// 0.01, 0.03 and 50 s, chosen by replay on 240 runs (docs/dep-planner.md).
+  double reveal_known_fraction = 0.955;
+  double reveal_growth = 0.01;
+  double reveal_growth_max = 0.03;
+  double reveal_window_s = 50.0;
   /// The census takes unknown voxels within this many voxels of an occupied one as occupied
   /// (CensusOptions::close_unknown_voxels), in [0, 10], default 1: an unseen patch of a floor or
   /// a wall no more than two voxels across then does not open the inside of a solid to the

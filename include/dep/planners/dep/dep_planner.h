@@ -167,13 +167,15 @@ class DepPlanner final : public ExplorationPlanner {
   };
   CensusEstimate takeCensus(const Vec3& robot_m, ReachableCensus& census);
   // kComplete with its message if `estimate` reaches complete_known_fraction, or the slow-growth
-  // stop (slow_known_fraction) fires at `now_s`.
+  // stop (slow_known_fraction) or the reveal stop (reveal_known_fraction) fires at `now_s`.
   [[nodiscard]] std::optional<PlanningResult> censusStop(const ReachableCensus& census,
                                                          const CensusEstimate& estimate,
                                                          double now_s) const;
-  // Voxels the map made known over the slow_window_s before `now_s`, if the history reaches
-  // back that far.
-  [[nodiscard]] std::optional<std::int64_t> recentGrowth(double now_s) const;
+  // How far back known_history_ must reach for the growth rules that are on (0: none is).
+  [[nodiscard]] double historyWindow() const;
+  // Voxels the map made known over the `window_s` before `now_s`, if the history reaches back
+  // that far.
+  [[nodiscard]] std::optional<std::int64_t> recentGrowth(double now_s, double window_s) const;
   PlanningResult replan(const PlanningRequest& request);
   PlanningResult evade(const PlanningRequest& request, const ShortestPathTree& tree);
   // A turn in place to face the nearest moving obstacle out of view within evade.look_range_m,
@@ -209,7 +211,8 @@ class DepPlanner final : public ExplorationPlanner {
   bool head_swept_ = false;             // headFill has visited the whole grid once
   std::vector<Vec3> last_path_m_;       // waypoints of the last trajectory
   CensusScratch census_scratch_;        // buffers of the per-iteration ReachableCensus
-  // (simulated time, map known count) after every map update, back to slow_window_s and one more.
+  // (simulated time, map known count) after every map update, back to historyWindow() and one
+  // more.
   std::deque<std::pair<double, std::int64_t>> known_history_;
   double last_explore_s_ = -1e300;  // request time of the last exploration iteration
   std::vector<Pose> last_unrefined_;
