@@ -15,6 +15,12 @@ end. Runs that ended at the recorded threshold without the replayed one firing a
 "inexact" (a lower threshold than the recorded one is always exact). --stat NAME reads
 NAME / NAME_unknown instead (other census variants recorded by an experimental build).
 
+The reveal stop (docs/dep-planner.md, "The reveal stop") is replayed too, from the growth
+each iteration recorded over the run's own `reveal_window_s` (`reveal_grown`): --reveal F,
+--reveal-growth G and --reveal-growth-max H default to the recorded run's parameters, and
+--reveal 0 turns it off. Runs recorded before it, or with it off, have no `reveal_grown`; only the
+census stop is replayed there.
+
 Per scenario it prints the runs missing the late-completion bar (status complete within 60 s
 of the last 1 % of coverage growth), those below 0.95 coverage, the lowest coverage, collisions
 before the stop and the mean exploration time; --runs adds one row per run.
@@ -43,7 +49,19 @@ def known_fraction(stats, name, dark_fraction):
     return max(open_ or 0.0, closed if dark else 0.0)
 
 
-def replay(run_dir, threshold, name, recorded_threshold, dark_fraction):
+def revealed(stats, fraction, reveal):
+    """True if the reveal stop (fraction, growth, growth_max) fires on this iteration's stats."""
+    grown = stats.get("reveal_grown")
+    f_min, g_min, g_max = reveal
+    if grown is None or not f_min or fraction is None or fraction < f_min:
+        return False
+    closed = fraction == 1.0 - stats["region_unknown"] / stats["region"]
+    region = stats["region"] if closed else stats.get("open_region", stats["region"])
+    return g_min * region <= grown <= g_max * region
+
+
+def replay(run_dir, threshold, name, recorded_threshold, dark_fraction, reveal=(0.0, 0.0, 0.0),
+           recorded_reveal=(0.0, 0.0, 0.0)):
     metrics = json.load(open(run_dir / "metrics.json"))
     calls = json.load(open(run_dir / "timing.json"))["plan_calls"]
     coverage = [(float(r["time_s"]), float(r["coverage"]))
@@ -56,15 +74,17 @@ def replay(run_dir, threshold, name, recorded_threshold, dark_fraction):
     stop = None
     for c in iterations:
         f = known_fraction(c["stats"], name, dark_fraction)
-        if f is not None and f >= threshold:
+        if f is not None and (f >= threshold or revealed(c["stats"], f, reveal)):
             stop = c["time_s"] + c["charged_s"]
             break
     inexact = False
     if stop is not None and stop <= end + 1e-6:
         end, status = stop, "complete"
     elif status == "complete" and iterations:
-        f = known_fraction(iterations[-1]["stats"], "region", dark_fraction)
-        inexact = f is not None and recorded_threshold > 0 and f >= recorded_threshold
+        last = iterations[-1]["stats"]
+        f = known_fraction(last, "region", dark_fraction)
+        inexact = f is not None and ((recorded_threshold > 0 and f >= recorded_threshold) or
+                                     revealed(last, f, recorded_reveal))
     flown = [(t, c) for t, c in coverage if t <= end + 1e-9] or [(0.0, 0.0)]
     final = flown[-1][1]
     last_growth = next(t for t, c in flown if c >= final - 0.01)
@@ -86,6 +106,9 @@ def main():
     ap.add_argument("--threshold", type=float, default=0.955)
     ap.add_argument("--stat", default="region")
     ap.add_argument("--dark-fraction", type=float, default=0.01)
+    ap.add_argument("--reveal", type=float, default=None)
+    ap.add_argument("--reveal-growth", type=float, default=None)
+    ap.add_argument("--reveal-growth-max", type=float, default=None)
     ap.add_argument("--runs", action="store_true")
     args = ap.parse_args()
     root = Path(args.dir)
@@ -94,7 +117,12 @@ def main():
         run_dir = m.parent
         dep_params = json.load(open(m)).get("params", {}).get("dep", {})
         recorded = dep_params.get("complete_known_fraction", 0.0)
-        r = replay(run_dir, args.threshold, args.stat, float(recorded), args.dark_fraction)
+        keys = ("reveal_known_fraction", "reveal_growth", "reveal_growth_max")
+        recorded_reveal = tuple(float(dep_params.get(key, 0.0)) for key in keys)
+        reveal = tuple(r if a is None else a for r, a in zip(
+            recorded_reveal, (args.reveal, args.reveal_growth, args.reveal_growth_max)))
+        r = replay(run_dir, args.threshold, args.stat, float(recorded), args.dark_fraction, reveal,
+                   recorded_reveal)
         table.setdefault(run_dir.parent.name, []).append((run_dir.name, r))
         if args.runs:
             print(f"{run_dir.parent.name} {run_dir.name}: coverage {r['coverage']:.3f}, late "
