@@ -270,138 +270,137 @@ TEST(DepPlanner, TheInFlightCheckTakesTheCensusStopWithoutTouchingThePlan) {
   EXPECT_TRUE(o.stats.empty());
 }
 
-TEST(DepPlanner, TheSlowGrowthStopWaitsForAWindowWithoutGrowth) {
-  // The hall with its 144-voxel pocket; the estimate is below complete_known_fraction (1) but at
-  // slow_known_fraction. Growth is counted from mapUpdated() calls stamped with the clock.
-  World w({Vec3(6, 4, 1.5)}, 100.0);
-  const VoxelIndex lo = openPocket(w);
-  const ReachableCensus census = censusReachable(w.map, Vec3(6, 4, 1.5), Vec3(0.2, 0.2, 0.15));
+// The hall with its 144-voxel pocket, a clock that stamps mapUpdated()'s growth history, and a
+// 6 x 4 voxel patch of the pocket to reveal. The growth stops read the history.
+struct GrowthHall {
+  World w{{Vec3(6, 4, 1.5)}, 100.0};
+  VoxelIndex lo = openPocket(w);
+  ReachableCensus census = censusReachable(w.map, Vec3(6, 4, 1.5), Vec3(0.2, 0.2, 0.15));
   SimClock clock;
-  w.context.clock = &clock;
-  DepParams p = noRefine();
-  p.complete_known_fraction = 1.0;
-  p.slow_known_fraction = census.knownFraction() - 0.001;
-  p.slow_window_s = 5.0;
-  // 24 newly known voxels are more than this, none is less.
-  p.slow_growth = 12.0 / static_cast<double>(census.region);
-  DepPlanner planner(p);
-  planner.setup(w.context);
-  const auto checkAt = [&](double t) {
-    clock.reset(t);
-    return planner.checkComplete(requestAt(Vec3(6, 4, 1.5), 0.0, t));
-  };
-  const auto updateAt = [&](double t) {
+
+  GrowthHall() { w.context.clock = &clock; }
+  // `voxels` as a fraction of the census region.
+  [[nodiscard]] double share(double voxels) const {
+    return voxels / static_cast<double>(census.region);
+  }
+  // The patch's 24 voxels.
+  void setPatch(VoxelState state) {
+    for (int x = 0; x < 6; ++x)
+      for (int y = 0; y < 4; ++y) w.map.setState(lo + VoxelIndex(x, y, 0), state);
+  }
+  void updateAt(DepPlanner& planner, double t) {
     clock.reset(t);
     planner.mapUpdated(MapUpdate{});
-  };
-  updateAt(0.0);
-  updateAt(2.0);
+  }
+  PlanningRequest at(double t) {
+    clock.reset(t);
+    return requestAt(Vec3(6, 4, 1.5), 0.0, t);
+  }
+};
+
+TEST(DepPlanner, TheSlowGrowthStopWaitsForAWindowWithoutGrowth) {
+  // The estimate is below complete_known_fraction (1) but at slow_known_fraction.
+  GrowthHall h;
+  DepParams p = noRefine();
+  p.complete_known_fraction = 1.0;
+  p.slow_known_fraction = h.census.knownFraction() - 0.001;
+  p.slow_window_s = 5.0;
+  p.slow_growth = h.share(12.0);  // 24 newly known voxels are more than this, none is less
+  DepPlanner planner(p);
+  planner.setup(h.w.context);
+  h.updateAt(planner, 0.0);
+  h.updateAt(planner, 2.0);
   // The history does not reach back a window yet.
-  EXPECT_NE(checkAt(4.0).status, PlanningStatus::kComplete);
+  EXPECT_NE(planner.checkComplete(h.at(4.0)).status, PlanningStatus::kComplete);
   // 24 voxels of the pocket become known at t = 5.5 (the estimate stays above the bar).
-  updateAt(5.0);
-  clock.reset(5.5);
-  for (int x = 0; x < 6; ++x)
-    for (int y = 0; y < 4; ++y) w.map.setState(lo + VoxelIndex(x, y, 0), VoxelState::kFree);
-  planner.mapUpdated(MapUpdate{});
-  updateAt(8.0);
+  h.updateAt(planner, 5.0);
+  h.setPatch(VoxelState::kFree);
+  h.updateAt(planner, 5.5);
+  h.updateAt(planner, 8.0);
   // From 5 s (before the growth) to 10 s: 24 voxels, too many.
-  const PlanningResult grew = checkAt(10.0);
+  const PlanningResult grew = planner.checkComplete(h.at(10.0));
   EXPECT_NE(grew.status, PlanningStatus::kComplete) << grew.message;
   // From 5.5 s to 10.5 s: none.
-  const PlanningResult still = checkAt(10.5);
+  const PlanningResult still = planner.checkComplete(h.at(10.5));
   EXPECT_EQ(still.status, PlanningStatus::kComplete) << still.message;
   EXPECT_NE(still.message.find("grew by 0 voxels in the last 5 s"), std::string::npos)
       << still.message;
-  // plan() takes the same stop.
-  const PlanningResult planned = planner.plan(requestAt(Vec3(6, 4, 1.5), 0.0, 10.5), {});
+  // plan() takes the same stop, also with the census stop off.
+  const PlanningResult planned = planner.plan(h.at(10.5), {});
   EXPECT_EQ(planned.status, PlanningStatus::kComplete) << planned.message;
+  DepParams alone = p;
+  alone.complete_known_fraction = 0.0;
+  alone.min_goal_gain = 1.0;  // the pocket's rest is worth a goal: only the growth rule ends it
+  DepPlanner only(alone);
+  only.setup(h.w.context);
+  h.updateAt(only, 5.5);
+  const PlanningResult slow = only.plan(h.at(10.5), {});
+  EXPECT_EQ(slow.status, PlanningStatus::kComplete) << slow.message;
+  EXPECT_NE(slow.message.find("grew by 0 voxels"), std::string::npos) << slow.message;
   // Off (slow_known_fraction 0): no stop.
   p.slow_known_fraction = 0.0;
   DepPlanner off(p);
-  off.setup(w.context);
-  clock.reset(0.0);
-  off.mapUpdated(MapUpdate{});
-  clock.reset(20.0);
-  EXPECT_NE(off.checkComplete(requestAt(Vec3(6, 4, 1.5), 0.0, 20.0)).status,
-            PlanningStatus::kComplete);
+  off.setup(h.w.context);
+  h.updateAt(off, 0.0);
+  EXPECT_NE(off.checkComplete(h.at(20.0)).status, PlanningStatus::kComplete);
 }
 
 TEST(DepPlanner, TheRevealStopWaitsForAJumpInTheWindow) {
-  // The hall with its 144-voxel pocket; the estimate is below complete_known_fraction (1) but at
-  // reveal_known_fraction. The stop takes the map's growth over the window before the call.
-  World w({Vec3(6, 4, 1.5)}, 100.0);
-  const VoxelIndex lo = openPocket(w);
-  const ReachableCensus census = censusReachable(w.map, Vec3(6, 4, 1.5), Vec3(0.2, 0.2, 0.15));
-  SimClock clock;
-  w.context.clock = &clock;
+  // The estimate is below complete_known_fraction (1) but at reveal_known_fraction. The stop
+  // takes the map's growth over the window before the call.
+  GrowthHall h;
   DepParams p = noRefine();
   p.min_goal_gain = 1.0;  // the pocket's rest is worth a goal: only a census stop ends the run
   p.complete_known_fraction = 1.0;
-  p.reveal_known_fraction = census.knownFraction() - 0.001;
+  p.reveal_known_fraction = h.census.knownFraction() - 0.001;
   p.reveal_window_s = 5.0;
-  // 24 newly known voxels are at least this, none is less.
-  p.reveal_growth = 24.0 / static_cast<double>(census.region);
-  const auto updateAt = [&](DepPlanner& planner, double t) {
-    clock.reset(t);
-    planner.mapUpdated(MapUpdate{});
-  };
+  p.reveal_growth = h.share(24.0);  // 24 newly known voxels are at least this, none is less
   DepPlanner planner(p);
-  planner.setup(w.context);
-  const auto checkAt = [&](double t) {
-    clock.reset(t);
-    return planner.checkComplete(requestAt(Vec3(6, 4, 1.5), 0.0, t));
-  };
-  updateAt(planner, 0.0);
-  updateAt(planner, 2.0);
+  planner.setup(h.w.context);
+  h.updateAt(planner, 0.0);
+  h.updateAt(planner, 2.0);
   // Nothing grew yet.
-  EXPECT_NE(checkAt(4.0).status, PlanningStatus::kComplete);
+  EXPECT_NE(planner.checkComplete(h.at(4.0)).status, PlanningStatus::kComplete);
   // 24 voxels of the pocket become known at t = 5.5.
-  updateAt(planner, 5.0);
-  clock.reset(5.5);
-  for (int x = 0; x < 6; ++x)
-    for (int y = 0; y < 4; ++y) w.map.setState(lo + VoxelIndex(x, y, 0), VoxelState::kFree);
-  planner.mapUpdated(MapUpdate{});
-  updateAt(planner, 8.0);
+  h.updateAt(planner, 5.0);
+  h.setPatch(VoxelState::kFree);
+  h.updateAt(planner, 5.5);
+  h.updateAt(planner, 8.0);
   // From 5 s (before the growth) to 10 s: 24 voxels, enough.
-  const PlanningResult jumped = checkAt(10.0);
+  const PlanningResult jumped = planner.checkComplete(h.at(10.0));
   EXPECT_EQ(jumped.status, PlanningStatus::kComplete) << jumped.message;
   EXPECT_NE(jumped.message.find("just after the map grew by 24 voxels in 5 s"), std::string::npos)
       << jumped.message;
   // From 5.5 s to 10.5 s: none.
-  EXPECT_NE(checkAt(10.5).status, PlanningStatus::kComplete);
+  EXPECT_NE(planner.checkComplete(h.at(10.5)).status, PlanningStatus::kComplete);
   // plan() takes the same stop, and reports the growth it saw.
-  const PlanningResult planned = planner.plan(requestAt(Vec3(6, 4, 1.5), 0.0, 10.0), {});
+  const PlanningResult planned = planner.plan(h.at(10.0), {});
   EXPECT_EQ(planned.status, PlanningStatus::kComplete) << planned.message;
   EXPECT_NE(planned.message.find("just after"), std::string::npos) << planned.message;
   EXPECT_EQ(stat(planned, "reveal_grown"), 24.0);
-  // The same 24 voxels against one voxel more of growth, or a higher estimate: no stop.
+  // The same 24 voxels, revealed 5 s before the call, against other settings.
   const auto afterJump = [&](const DepParams& q, bool plan = false) {
     DepPlanner other(q);
-    other.setup(w.context);
-    for (int x = 0; x < 6; ++x)
-      for (int y = 0; y < 4; ++y) w.map.setState(lo + VoxelIndex(x, y, 0), VoxelState::kUnknown);
-    updateAt(other, 5.0);
-    for (int x = 0; x < 6; ++x)
-      for (int y = 0; y < 4; ++y) w.map.setState(lo + VoxelIndex(x, y, 0), VoxelState::kFree);
-    updateAt(other, 5.5);
-    clock.reset(10.0);
-    const PlanningRequest at = requestAt(Vec3(6, 4, 1.5), 0.0, 10.0);
-    return plan ? other.plan(at, {}) : other.checkComplete(at);
+    other.setup(h.w.context);
+    h.setPatch(VoxelState::kUnknown);
+    h.updateAt(other, 5.0);
+    h.setPatch(VoxelState::kFree);
+    h.updateAt(other, 5.5);
+    return plan ? other.plan(h.at(10.0), {}) : other.checkComplete(h.at(10.0));
   };
   EXPECT_EQ(afterJump(p).status, PlanningStatus::kComplete);
-  DepParams more = p;
-  more.reveal_growth = 25.0 / static_cast<double>(census.region);
+  DepParams more = p;  // one voxel more than grew
+  more.reveal_growth = h.share(25.0);
   EXPECT_NE(afterJump(more).status, PlanningStatus::kComplete);
   DepParams higher = p;
   higher.reveal_known_fraction = 0.9999;
   EXPECT_NE(afterJump(higher).status, PlanningStatus::kComplete);
   // Growth beyond reveal_growth_max is a room opening, not a pocket: no stop.
   DepParams capped = p;
-  capped.reveal_growth = 12.0 / static_cast<double>(census.region);
-  capped.reveal_growth_max = 23.0 / static_cast<double>(census.region);
+  capped.reveal_growth = h.share(12.0);
+  capped.reveal_growth_max = h.share(23.0);
   EXPECT_NE(afterJump(capped).status, PlanningStatus::kComplete);
-  capped.reveal_growth_max = 24.0 / static_cast<double>(census.region);
+  capped.reveal_growth_max = h.share(24.0);
   EXPECT_EQ(afterJump(capped).status, PlanningStatus::kComplete);
   // Off (reveal_known_fraction 0): no stop, and no growth reported.
   DepParams off = p;

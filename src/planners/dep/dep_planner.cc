@@ -1137,57 +1137,49 @@ std::optional<PlanningResult> DepPlanner::censusStop(const ReachableCensus& cens
                                                      const CensusEstimate& estimate,
                                                      double now_s) const {
   if (!census.valid) return std::nullopt;
-  PlanningResult r;
-  r.status = PlanningStatus::kComplete;
-  const std::int64_t region = estimate.closed ? census.region : census.open_region;
-  if (params_.slow_known_fraction > 0.0 && estimate.known_fraction >= params_.slow_known_fraction &&
-      estimate.known_fraction < params_.complete_known_fraction) {
+  const double known = estimate.known_fraction;
+  const double region = static_cast<double>(estimate.closed ? census.region : census.open_region);
+  // Every rule's message starts with the estimate and the bar it reached.
+  const auto complete = [&](double bar, const char* why) {
+    char head[120];
+    std::snprintf(head, sizeof(head),
+                  "%.1f %% of the reachable space is known (at least %.1f %%%s)", 100.0 * known,
+                  100.0 * bar, estimate.closed ? ", unseen gaps in surfaces closed" : "");
+    PlanningResult r;
+    r.status = PlanningStatus::kComplete;
+    r.message = std::string(head) + why;
+    return r;
+  };
+  char why[160];
+  if (params_.complete_known_fraction > 0.0 && known >= params_.complete_known_fraction) {
+    std::snprintf(why, sizeof(why), "; %lld voxels left",
+                  static_cast<long long>(estimate.closed ? census.unknown : census.open_unknown));
+    return complete(params_.complete_known_fraction, why);
+  }
+  if (params_.slow_known_fraction > 0.0 && known >= params_.slow_known_fraction) {
     const std::optional<std::int64_t> grown = recentGrowth(now_s, params_.slow_window_s);
-    if (grown && static_cast<double>(*grown) < params_.slow_growth * static_cast<double>(region)) {
-      char line[240];
-      std::snprintf(line, sizeof(line),
-                    "%.1f %% of the reachable space is known (at least %.1f %%%s) and the map "
-                    "grew by %lld voxels in the last %.0f s (less than %.2f %% of the region)",
-                    100.0 * estimate.known_fraction, 100.0 * params_.slow_known_fraction,
-                    estimate.closed ? ", unseen gaps in surfaces closed" : "",
+    if (grown && static_cast<double>(*grown) < params_.slow_growth * region) {
+      std::snprintf(why, sizeof(why),
+                    " and the map grew by %lld voxels in the last %.0f s (less than %.2f %% of the "
+                    "region)",
                     static_cast<long long>(*grown), params_.slow_window_s,
                     100.0 * params_.slow_growth);
-      r.message = line;
-      return r;
+      return complete(params_.slow_known_fraction, why);
     }
   }
-  if (params_.reveal_known_fraction > 0.0 &&
-      estimate.known_fraction >= params_.reveal_known_fraction &&
-      !(params_.complete_known_fraction > 0.0 &&
-        estimate.known_fraction >= params_.complete_known_fraction)) {
+  if (params_.reveal_known_fraction > 0.0 && known >= params_.reveal_known_fraction) {
     const std::optional<std::int64_t> grown = recentGrowth(now_s, params_.reveal_window_s);
-    const double size = static_cast<double>(region);
-    if (grown && static_cast<double>(*grown) >= params_.reveal_growth * size &&
-        static_cast<double>(*grown) <= params_.reveal_growth_max * size) {
-      char line[260];
-      std::snprintf(line, sizeof(line),
-                    "%.1f %% of the reachable space is known (at least %.1f %%%s) just after the "
-                    "map grew by %lld voxels in %.0f s (%.2f-%.2f %% of the region)",
-                    100.0 * estimate.known_fraction, 100.0 * params_.reveal_known_fraction,
-                    estimate.closed ? ", unseen gaps in surfaces closed" : "",
-                    static_cast<long long>(*grown), params_.reveal_window_s,
-                    100.0 * params_.reveal_growth, 100.0 * params_.reveal_growth_max);
-      r.message = line;
-      return r;
+    if (grown && static_cast<double>(*grown) >= params_.reveal_growth * region &&
+        static_cast<double>(*grown) <= params_.reveal_growth_max * region) {
+      std::snprintf(
+          why, sizeof(why),
+          " just after the map grew by %lld voxels in %.0f s (%.2f-%.2f %% of the region)",
+          static_cast<long long>(*grown), params_.reveal_window_s, 100.0 * params_.reveal_growth,
+          100.0 * params_.reveal_growth_max);
+      return complete(params_.reveal_known_fraction, why);
     }
   }
-  if (!(params_.complete_known_fraction > 0.0 &&
-        estimate.known_fraction >= params_.complete_known_fraction)) {
-    return std::nullopt;
-  }
-  char line[200];
-  std::snprintf(line, sizeof(line),
-                "%.1f %% of the reachable space is known (at least %.1f %%%s); %lld voxels left",
-                100.0 * estimate.known_fraction, 100.0 * params_.complete_known_fraction,
-                estimate.closed ? ", unseen gaps in surfaces closed" : "",
-                static_cast<long long>(estimate.closed ? census.unknown : census.open_unknown));
-  r.message = line;
-  return r;
+  return std::nullopt;
 }
 
 PlanningResult DepPlanner::checkComplete(const PlanningRequest& request) {

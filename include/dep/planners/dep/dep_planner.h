@@ -166,8 +166,9 @@ class DepPlanner final : public ExplorationPlanner {
     bool closed = false;  // the closed census's figure
   };
   CensusEstimate takeCensus(const Vec3& robot_m, ReachableCensus& census);
-  // kComplete with its message if `estimate` reaches complete_known_fraction, or the slow-growth
-  // stop (slow_known_fraction) or the reveal stop (reveal_known_fraction) fires at `now_s`.
+  // kComplete with its message if `estimate` reaches complete_known_fraction, or else the
+  // slow-growth stop (slow_known_fraction) or the reveal stop (reveal_known_fraction) fires at
+  // `now_s`.
   [[nodiscard]] std::optional<PlanningResult> censusStop(const ReachableCensus& census,
                                                          const CensusEstimate& estimate,
                                                          double now_s) const;
