@@ -39,24 +39,30 @@ def fraction(stats, name):
     return 1.0 - stats[name + "_unknown"] / region
 
 
-def known_fraction(stats, name, dark_fraction):
-    """DEP's stop rule: the open census, or the closed one where what it sealed off is dark."""
+def estimate(stats, name, dark_fraction):
+    """DEP's estimate and the region it is of: the open census, or the closed one where what it
+    sealed off is dark and it reads higher."""
     closed = fraction(stats, name)
     if closed is None or "open_region" not in stats:
-        return closed  # a run recorded before the open census
-    open_ = fraction(stats, "open_region")
+        return closed, stats.get(name)  # a run recorded before the open census
+    open_ = fraction(stats, "open_region") or 0.0
     dark = stats["sealed_free"] <= dark_fraction * stats["sealed"]
-    return max(open_ or 0.0, closed if dark else 0.0)
+    if dark and closed > open_:
+        return closed, stats[name]
+    return open_, stats["open_region"]
 
 
-def revealed(stats, fraction, reveal):
+def known_fraction(stats, name, dark_fraction):
+    return estimate(stats, name, dark_fraction)[0]
+
+
+def revealed(stats, name, dark_fraction, reveal):
     """True if the reveal stop (fraction, growth, growth_max) fires on this iteration's stats."""
     grown = stats.get("reveal_grown")
     f_min, g_min, g_max = reveal
-    if grown is None or not f_min or fraction is None or fraction < f_min:
+    f, region = estimate(stats, name, dark_fraction)
+    if grown is None or not f_min or f is None or f < f_min:
         return False
-    closed = fraction == 1.0 - stats["region_unknown"] / stats["region"]
-    region = stats["region"] if closed else stats.get("open_region", stats["region"])
     return g_min * region <= grown <= g_max * region
 
 
@@ -74,7 +80,7 @@ def replay(run_dir, threshold, name, recorded_threshold, dark_fraction, reveal=(
     stop = None
     for c in iterations:
         f = known_fraction(c["stats"], name, dark_fraction)
-        if f is not None and (f >= threshold or revealed(c["stats"], f, reveal)):
+        if f is not None and (f >= threshold or revealed(c["stats"], name, dark_fraction, reveal)):
             stop = c["time_s"] + c["charged_s"]
             break
     inexact = False
@@ -84,7 +90,7 @@ def replay(run_dir, threshold, name, recorded_threshold, dark_fraction, reveal=(
         last = iterations[-1]["stats"]
         f = known_fraction(last, "region", dark_fraction)
         inexact = f is not None and ((recorded_threshold > 0 and f >= recorded_threshold) or
-                                     revealed(last, f, recorded_reveal))
+                                     revealed(last, "region", dark_fraction, recorded_reveal))
     flown = [(t, c) for t, c in coverage if t <= end + 1e-9] or [(0.0, 0.0)]
     final = flown[-1][1]
     last_growth = next(t for t, c in flown if c >= final - 0.01)
